@@ -13,9 +13,6 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-# Not -march=native: Eigen 3.4's float GEMM is about 4x slower with AVX-512
-# than with AVX2+FMA on these machines (docs/performance.md).
-option(M3PO_AVX2 "Build with -mavx2 -mfma" OFF)
 option(M3PO_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(M3PO_BENCH "Build the benchmark programs in bench/" ON)
 
@@ -23,9 +20,7 @@ add_compile_options(-Wall -Wextra)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-O3)
 endif()
-if(M3PO_AVX2)
-  add_compile_options(-mavx2 -mfma)
-endif()
+include(cmake/simd.cmake)  # M3PO_SIMD: auto (AVX2+FMA when available), avx2, sse2
 if(M3PO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -50,3 +45,4 @@ endif()
 
 enable_testing()
 add_subdirectory(tests)
+m3po_guard_executables(${CMAKE_CURRENT_SOURCE_DIR})

@@ -37,19 +37,6 @@ nn::MlpSettings ActorMlp(const WindowLayout& l, const MetaPolicySettings& s) {
   return m;
 }
 
-// In place, with nn::Activation's formulas.
-template <typename T>
-void ApplyActivation(nn::ActivationKind kind, nn::Matrix<T>* m) {
-  auto a = m->array();
-  switch (kind) {
-    case nn::ActivationKind::kSwish: a = a * (T(1) / (T(1) + (-a).exp())); break;
-    case nn::ActivationKind::kRelu: a = a.max(T(0)); break;
-    case nn::ActivationKind::kTanh: a = a.tanh(); break;
-    case nn::ActivationKind::kSigmoid: a = T(1) / (T(1) + (-a).exp()); break;
-    case nn::ActivationKind::kIdentity: break;
-  }
-}
-
 }  // namespace
 
 template <typename T>
@@ -89,13 +76,12 @@ typename MetaPolicyT<T>::Workspace MetaPolicyT<T>::MakeWorkspace() const {
   Workspace ws;
   ws.encoder = encoder_.MakeWorkspace();
   ws.head = nn::GaussianHead<T>(HeadSettings());
-  ws.hidden.resize(settings_.hidden.size() + 1);
   return ws;
 }
 
 template <typename T>
-void MetaPolicyT<T>::InferGaussian(const HistoryWindowsT<T>& windows, const MatrixRef& obs, bool sample_z,
-                                   std::mt19937_64* rng, Workspace* ws) {
+void MetaPolicyT<T>::InferGaussian(const HistoryWindowsT<T>& windows, const MatrixRef& obs, std::mt19937_64* rng,
+                                   Workspace* ws) {
   const Eigen::Index n = windows.rows();
   const int od = layout_.obs_dim, ld = latent_dim();
   if (obs.rows() != n || obs.cols() != od)
@@ -108,32 +94,21 @@ void MetaPolicyT<T>::InferGaussian(const HistoryWindowsT<T>& windows, const Matr
     ws->eps_u.resize(n, layout_.act_dim);
   }
   ws->x.leftCols(od) = obs;
-  if (sample_z) {
+  if (rng != nullptr) {
     FillStandardNormal(*rng, &ws->eps_z);
     ws->x.rightCols(ld).array() =
         ws->encoder.head.mean().array() + ws->encoder.head.log_std().array().exp() * ws->eps_z.array();
   } else {
     ws->x.rightCols(ld) = ws->encoder.head.mean();
   }
-  // The MLP without caches: Linear -> ReLU ... -> Linear (as nn::Mlp::Forward).
-  auto& layers = actor_.layers();
-  const Matrix* in = &ws->x;
-  for (size_t i = 0; i < layers.size(); ++i) {
-    Matrix& out = ws->hidden[i];
-    out.resize(n, layers[i].out());
-    out.noalias() = *in * layers[i].weight();
-    out.rowwise() += layers[i].bias().row(0);
-    if (i + 1 < layers.size()) ApplyActivation(settings_.activation, &out);
-    in = &out;
-  }
-  ws->head.Forward(*in);
+  ws->head.Forward(actor_.Infer(ws->x, &ws->actor));
 }
 
 template <typename T>
 void MetaPolicyT<T>::Act(const HistoryWindowsT<T>& windows, const MatrixRef& obs, bool deterministic,
                          std::mt19937_64& rng, Matrix* actions) {
   Workspace* ws = windows.rows() == 1 ? &single_ : &batch_;
-  InferGaussian(windows, obs, !deterministic, &rng, ws);
+  InferGaussian(windows, obs, deterministic ? nullptr : &rng, ws);
   if (deterministic)
     ws->eps_u.setZero();
   else
@@ -146,7 +121,7 @@ template <typename T>
 void MetaPolicyT<T>::GaussianParams(const HistoryWindowsT<T>& windows, const MatrixRef& obs, Matrix* mean,
                                     Matrix* log_std) {
   Workspace* ws = windows.rows() == 1 ? &single_ : &batch_;
-  InferGaussian(windows, obs, false, nullptr, ws);
+  InferGaussian(windows, obs, nullptr, ws);
   *mean = ws->head.mean();
   *log_std = ws->head.log_std();
 }

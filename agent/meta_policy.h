@@ -92,13 +92,13 @@ class MetaPolicyT {
   struct Workspace {
     ContextEncoderWorkspace<T> encoder;
     Matrix x, eps_z, eps_u, y, log_prob;
-    std::vector<Matrix> hidden;  // MLP activations.
+    nn::MlpWorkspace<T> actor;  // MLP activations.
     nn::GaussianHead<T> head{nn::GaussianHeadSettings{}};
   };
   Workspace MakeWorkspace() const;
-  // Posterior, z and policy Gaussian for n rows without caches (into ws).
-  void InferGaussian(const HistoryWindowsT<T>& windows, const MatrixRef& obs, bool sample_z, std::mt19937_64* rng,
-                     Workspace* ws);
+  // Posterior, z and policy Gaussian for n rows without caches (into ws);
+  // z is sampled from the posterior with *rng, or is its mean when rng is null.
+  void InferGaussian(const HistoryWindowsT<T>& windows, const MatrixRef& obs, std::mt19937_64* rng, Workspace* ws);
   nn::GaussianHeadSettings HeadSettings() const;
 
   WindowLayout layout_;

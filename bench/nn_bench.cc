@@ -103,14 +103,23 @@ double EnsembleStep(int threads) {
       20);
 }
 
-double PolicyForward() {
+// Acting uses the cache-free Mlp::Infer; the training path (Forward, which
+// keeps the caches Backward needs) is timed too, for comparison.
+struct PolicyTimes {
+  double infer_us, forward_us;
+};
+
+PolicyTimes PolicyForward() {
   std::mt19937_64 rng(2);
   nn::Mlp<float> mlp({20, {256, 256}, 12, nn::ActivationKind::kRelu}, rng);
+  nn::MlpWorkspace<float> ws;
   const MatrixF x = Random(1, 20, rng);
   float sink = 0;
-  const double us = MedianMicros([&] { sink += mlp.Forward(x)(0, 0); }, 2000);
+  PolicyTimes t;
+  t.infer_us = MedianMicros([&] { sink += mlp.Infer(x, &ws)(0, 0); }, 2000);
+  t.forward_us = MedianMicros([&] { sink += mlp.Forward(x)(0, 0); }, 2000);
   if (sink == 12345.f) std::printf(" ");
-  return us;
+  return t;
 }
 
 struct GruMember {
@@ -207,7 +216,7 @@ int main(int argc, char** argv) {
   std::printf("nn_bench: %d threads, median of %d repeats, Eigen %d.%d.%d, SIMD: %s\n", threads, g_repeats,
               EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION, Eigen::SimdInstructionSetsInUse());
   const double ens = EnsembleStep(threads);
-  const double pol = PolicyForward();
+  const PolicyTimes pol = PolicyForward();
   const double meta = MetaModelStep(threads);
   const double flops = MetaModelFlopsPerStep();
   const double peak1 = GemmGflops(1024, 1), peak = GemmGflops(1024, threads);
@@ -223,7 +232,8 @@ int main(int argc, char** argv) {
   };
   if (torch.count("torch_version")) std::printf("torch found (OpenBLAS-OpenMP, %d threads)\n", threads);
   ratio("mbpo_ensemble_train_step", ens);
-  ratio("policy_forward_batch1", pol);
+  ratio("policy_forward_batch1", pol.infer_us);
+  std::printf("  (training-path Mlp::Forward at batch 1, with caches: %.1f us)\n", pol.forward_us);
   ratio("meta_model_train_step", meta);
   std::printf("meta-model step: %.1f MFLOP (GEMM count, 3x forward), %.2f GFLOP/s achieved\n", flops * 1e-6,
               flops / meta * 1e-3);

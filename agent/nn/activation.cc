@@ -75,7 +75,22 @@ const Matrix<T>& Activation<T>::Backward(const MatrixRef<T>& dy) {
   return dx_;
 }
 
+template <typename T>
+void ActivateInPlace(ActivationKind kind, Matrix<T>* m) {
+  auto a = m->array();
+  const T one(1);
+  switch (kind) {
+    case ActivationKind::kSwish: a = a * (one / (one + (-a).exp())); break;
+    case ActivationKind::kRelu: a = a.max(T(0)); break;
+    case ActivationKind::kTanh: a = a.tanh(); break;
+    case ActivationKind::kSigmoid: a = one / (one + (-a).exp()); break;
+    case ActivationKind::kIdentity: break;
+  }
+}
+
 template class Activation<float>;
 template class Activation<double>;
+template void ActivateInPlace<float>(ActivationKind, Matrix<float>*);
+template void ActivateInPlace<double>(ActivationKind, Matrix<double>*);
 
 }  // namespace m3po::agent::nn

@@ -37,7 +37,13 @@ class Activation {
   Matrix<T> x_, y_, aux_, dx_;  // aux_: sigmoid(x) for swish.
 };
 
+// y = f(x) in place, without caches (inference): the formulas of Activation.
+template <typename T>
+void ActivateInPlace(ActivationKind kind, Matrix<T>* m);
+
 extern template class Activation<float>;
 extern template class Activation<double>;
+extern template void ActivateInPlace<float>(ActivationKind, Matrix<float>*);
+extern template void ActivateInPlace<double>(ActivationKind, Matrix<double>*);
 
 }  // namespace m3po::agent::nn

@@ -37,6 +37,23 @@ const Matrix<T>& Mlp<T>::Forward(const MatrixRef<T>& x) {
 }
 
 template <typename T>
+const Matrix<T>& Mlp<T>::Infer(const MatrixRef<T>& x, MlpWorkspace<T>* ws) const {
+  if (x.cols() != settings_.input)
+    throw std::invalid_argument("Mlp::Infer: input has " + std::to_string(x.cols()) + " columns, expected " +
+                                std::to_string(settings_.input));
+  ws->layer_out.resize(linear_.size());
+  for (size_t i = 0; i < linear_.size(); ++i) {
+    Matrix<T>& out = ws->layer_out[i];
+    out.resize(x.rows(), linear_[i].out());
+    if (i == 0) out.noalias() = x * linear_[0].weight();
+    else out.noalias() = ws->layer_out[i - 1] * linear_[i].weight();
+    out.rowwise() += linear_[i].bias().row(0);
+    if (i + 1 < linear_.size()) ActivateInPlace(settings_.activation, &out);
+  }
+  return ws->layer_out.back();
+}
+
+template <typename T>
 const Matrix<T>& Mlp<T>::BackwardHidden(const MatrixRef<T>& dout) {
   // Returns the gradient w.r.t. the output of linear_[0].
   const size_t last = linear_.size() - 1;
@@ -79,6 +96,8 @@ ParamList<T> Mlp<T>::Parameters(const std::string& prefix) {
   return list;
 }
 
+template struct MlpWorkspace<float>;
+template struct MlpWorkspace<double>;
 template class Mlp<float>;
 template class Mlp<double>;
 

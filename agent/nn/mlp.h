@@ -19,6 +19,13 @@ struct MlpSettings {
   void Validate() const;
 };
 
+// Buffers of the inference path, one per layer; resized only when the batch
+// size changes, so a loop of same-sized calls does not allocate.
+template <typename T>
+struct MlpWorkspace {
+  std::vector<Matrix<T>> layer_out;
+};
+
 template <typename T>
 class Mlp {
  public:
@@ -26,6 +33,9 @@ class Mlp {
 
   // x: (n x input) -> (n x output).
   const Matrix<T>& Forward(const MatrixRef<T>& x);
+  // The same function without caches or gradients (acting, rollouts):
+  // equal to Forward's output; results live in *ws.
+  const Matrix<T>& Infer(const MatrixRef<T>& x, MlpWorkspace<T>* ws) const;
   // dout: (n x output) for the last Forward. Accumulates parameter gradients;
   // returns d input.
   const Matrix<T>& Backward(const MatrixRef<T>& dout);
@@ -47,6 +57,8 @@ class Mlp {
   std::vector<Activation<T>> act_;  // act_[i] follows linear_[i], i < hidden.size().
 };
 
+extern template struct MlpWorkspace<float>;
+extern template struct MlpWorkspace<double>;
 extern template class Mlp<float>;
 extern template class Mlp<double>;
 

@@ -301,7 +301,7 @@ TEST(FiniteMdpTest, BadInputIsAnErrorNamingTheField) {
   }
   {
     Instance b = in;
-    b.mdp.mu0 = Eigen::Vector2d(0.5, 0.4);
+    b.mdp.mu0 = (Eigen::VectorXd(2) << 0.5, 0.4).finished();
     ExpectThrowsWith(b, "mu0 must sum to 1");
   }
   {

@@ -136,7 +136,7 @@ TEST(ModelErrorTest, PerDimensionResolution) {
   const double one_dim = TvGaussian1d(0.0, 0.1, 0.1, std::sqrt(0.01 * 0.01 + 0.01));
   EXPECT_NEAR(one_dim, r.tv_lower(0), 1e-9);
   EXPECT_NEAR(one_dim, r.tv_upper(0), 1e-6);
-  settings.resolution_per_dim = Eigen::Vector3d(0.1, 0.1, 0.1);
+  settings.resolution_per_dim = Eigen::VectorXd::Constant(3, 0.1);
   EXPECT_THROW(ComputeModelErrorRows(d.mean, d.log_std, d.target, settings, rng),
                std::invalid_argument);
 }
@@ -149,7 +149,7 @@ TEST(ModelErrorTest, RejectsBadSettings) {
   s.mc_samples = 0;
   EXPECT_THROW(s.Validate(), std::invalid_argument);
   s = ModelErrorSettings{};
-  s.resolution_per_dim = Eigen::Vector2d(0.1, -1.0);
+  s.resolution_per_dim = (Eigen::VectorXd(2) << 0.1, -1.0).finished();
   try {
     s.Validate();
     FAIL() << "no throw";

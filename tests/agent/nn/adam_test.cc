@@ -45,7 +45,8 @@ TEST(Adam, WeightDecayIsDecoupledAndOnlyOnDecayedParameters) {
 
 TEST(Adam, MinimisesAQuadratic) {
   MatrixD x = MatrixD::Constant(3, 1, 5.0), g(3, 1);
-  const Eigen::Vector3d target(1.0, -2.0, 0.5);
+  MatrixD target(3, 1);
+  target << 1.0, -2.0, 0.5;
   AdamSettings s;
   s.learning_rate = 0.05;
   Adam<double> adam({{"x", &x, &g, true}}, s);

@@ -22,6 +22,26 @@ TEST(Mlp, ForwardEqualsHandComposedLayers) {
   EXPECT_TRUE(mlp.Forward(x).isApprox(y, 1e-14));
 }
 
+TEST(Mlp, InferEqualsForwardForEveryActivationAndBatchSize) {
+  for (auto kind : {ActivationKind::kSwish, ActivationKind::kRelu, ActivationKind::kTanh, ActivationKind::kSigmoid,
+                    ActivationKind::kIdentity}) {
+    std::mt19937_64 rng(12);
+    Mlp<double> mlp({3, {6, 5}, 2, kind}, rng);
+    MlpWorkspace<double> ws;
+    for (int n : {1, 7, 1, 3}) {  // batch size changes resize the workspace
+      const MatrixD x = testing::RandomMatrix(n, 3, rng);
+      const MatrixD y = mlp.Forward(x);
+      EXPECT_TRUE(mlp.Infer(x, &ws).isApprox(y, 1e-14)) << ActivationName(kind) << " n=" << n;
+    }
+  }
+  std::mt19937_64 rng(13);
+  Mlp<double> single({3, {}, 2}, rng);
+  MlpWorkspace<double> ws;
+  const MatrixD x = testing::RandomMatrix(2, 3, rng);
+  EXPECT_TRUE(single.Infer(x, &ws).isApprox(single.Forward(x), 1e-14));
+  EXPECT_THROW(single.Infer(MatrixD::Zero(2, 4), &ws), std::invalid_argument);
+}
+
 TEST(Mlp, GradientsMatchFiniteDifferencesForEveryActivation) {
   for (auto kind : {ActivationKind::kSwish, ActivationKind::kRelu, ActivationKind::kTanh}) {
     std::mt19937_64 rng(11);
