@@ -16,6 +16,7 @@ add_library(m3po_agent
   # trainer: stores, schedules, rollouts and Algorithm 2
   branch_store.cc
   branched_rollout.cc
+  depth_probe.cc
   episode_store.cc
   k_schedule.cc
   model_adapter.cc

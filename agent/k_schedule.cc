@@ -7,12 +7,13 @@
 #include <vector>
 
 #include "bounds/choose_k.h"
+#include "bounds/depth_aware.h"
 
 namespace m3po::agent {
 namespace {
 
 const char* kGrammar =
-    "expected fixed:K | linear:x,y,a,b | m3po-h:a,b | bound[:theorem=3|7,form=tight,kmax=N,every=E]";
+    "expected fixed:K | linear:x,y,a,b | m3po-h:a,b | bound[:theorem=3|7|depth,form=tight,kmax=N,every=E]";
 
 [[noreturn]] void Bad(const std::string& spec, const std::string& why) {
   throw std::invalid_argument("--k-schedule '" + spec + "': " + why + " (" + kGrammar + ")");
@@ -91,8 +92,10 @@ KSchedule KSchedule::Parse(const std::string& spec) {
           s.theorem_ = bounds::Theorem::kT3;
         } else if (value == "7") {
           s.theorem_ = bounds::Theorem::kT7;
+        } else if (value == "depth") {
+          s.depth_aware_ = true;
         } else {
-          Bad(spec, "theorem = '" + value + "' must be 3 or 7");
+          Bad(spec, "theorem = '" + value + "' must be 3, 7 or depth");
         }
       } else if (key == "form") {
         try {
@@ -108,6 +111,8 @@ KSchedule KSchedule::Parse(const std::string& spec) {
         Bad(spec, "unknown option '" + key + "'");
       }
     }
+    if (s.depth_aware_ && s.form_ == bounds::Form::kPublished)
+      Bad(spec, "theorem=depth has no published form; use form=series or form=tight");
   } else {
     Bad(spec, "unknown schedule '" + name + "'");
   }
@@ -130,7 +135,8 @@ std::string KSchedule::ToString() const {
     case Kind::kLinear: return "linear:" + Num(x_) + "," + Num(y_) + "," + Num(a_) + "," + Num(b_);
     case Kind::kM3poH: return "m3po-h:" + Num(a_) + "," + Num(b_);
     case Kind::kBound:
-      return "bound:theorem=" + bounds::ToString(theorem_) + ",form=" + bounds::ToString(form_) +
+      return "bound:theorem=" + (depth_aware_ ? std::string("depth") : bounds::ToString(theorem_)) +
+             ",form=" + bounds::ToString(form_) +
              ",kmax=" + std::to_string(k_max_) + ",every=" + std::to_string(every_);
   }
   return "";
@@ -166,9 +172,25 @@ KDecision KSchedule::At(int epoch, const ScheduleEstimates* est, int previous_k)
           throw std::invalid_argument(std::string("k-schedule bound: estimate ") + name + " is not available");
         }
       };
+      need(est->eps_pi, "eps_pi");
+      if (depth_aware_) {
+        // Theorem 5 with E_j in place of j eps_m' (bounds/depth_aware.h).
+        if (static_cast<int>(est->eps_m_prime_by_depth.size()) < k_max_)
+          throw std::invalid_argument("k-schedule bound: theorem=depth needs eps_m_prime_by_depth for depths 1.." +
+                                      std::to_string(k_max_) + ", got " +
+                                      std::to_string(est->eps_m_prime_by_depth.size()));
+        bounds::DepthAwareInputs in;
+        in.gamma = est->gamma;
+        in.eps_pi = est->eps_pi;
+        in.eps_m_prime_by_depth.assign(est->eps_m_prime_by_depth.begin(),
+                                       est->eps_m_prime_by_depth.begin() + k_max_);
+        for (double v : in.eps_m_prime_by_depth) need(v, "eps_m_prime_by_depth");
+        in.kind = bounds::DepthErrorKind::kCumulative;
+        d.k = bounds::ChooseKDepthAware(form_, in, k_max_).k;
+        break;
+      }
       bounds::BoundInputs in;
       in.gamma = est->gamma;
-      need(est->eps_pi, "eps_pi");
       need(est->eps_m_prime, "eps_m_prime");
       in.eps_pi = est->eps_pi;
       in.eps_m_prime = est->eps_m_prime;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "bounds/theorems.h"
 
@@ -18,6 +19,9 @@ struct ScheduleEstimates {
   double eps_m_prime = std::numeric_limits<double>::quiet_NaN();
   double eps_r = std::numeric_limits<double>::quiet_NaN();
   double r_max = std::numeric_limits<double>::quiet_NaN();
+  // E_j, j = 1.. (index j - 1): the model's j-step open-loop error on the
+  // current policy's data (bounds::DepthErrorKind::kCumulative).
+  std::vector<double> eps_m_prime_by_depth;
   double gamma = 0.99;
 };
 
@@ -34,9 +38,11 @@ struct KDecision {
 //   m3po-h:a,b         A.16: k = 1 and model_weight = min(max(1 - (e-a)/(b-a), 0), 1)
 //                      (Table 3 prints min(max(., 1), 0), which is 0 for every e; the
 //                      text says "linearly reduce from 1 to 0", which this is), a < b.
-//   bound[:theorem=3|7,form=tight,kmax=N,every=E]
+//   bound[:theorem=3|7|depth,form=tight,kmax=N,every=E]
 //                      bounds::ChooseK on the latest estimates, re-chosen every E
-//                      epochs (default theorem 3, form tight, kmax 25, every 1).
+//                      epochs (default theorem 3, form tight, kmax 25, every 1);
+//                      theorem=depth: bounds::ChooseKDepthAware on eps_pi and the
+//                      per-depth errors E_1..E_kmax (form series or tight).
 // Every schedule but m3po-h has model_weight 1.
 class KSchedule {
  public:
@@ -50,13 +56,16 @@ class KSchedule {
   bool NeedsEstimates() const { return kind_ == Kind::kBound; }
   // The bound schedule's theorem (Theorem 7 also needs eps_r and r_max).
   bounds::Theorem theorem() const { return theorem_; }
+  // theorem=depth: the depth-aware discrepancy (needs eps_m_prime_by_depth).
+  bool depth_aware() const { return depth_aware_; }
   // The largest k this schedule can return (for buffer sizes).
   int MaxK() const;
   // Canonical spec (Parse(ToString()) gives the same schedule).
   std::string ToString() const;
 
   // k and D_mix weight at epoch e >= 0. The bound schedule needs est with
-  // finite eps_pi and eps_m_prime (and eps_r, r_max for theorem 7), else it
+  // finite eps_pi and eps_m_prime (and eps_r, r_max for theorem 7; kmax
+  // finite per-depth errors for theorem=depth), else it
   // throws std::invalid_argument naming the missing estimate; it re-chooses
   // when e % every == 0 and otherwise returns previous_k.
   KDecision At(int epoch, const ScheduleEstimates* est = nullptr, int previous_k = 1) const;
@@ -66,6 +75,7 @@ class KSchedule {
   int fixed_k_ = 1;
   double x_ = 1, y_ = 1, a_ = 0, b_ = 1;
   bounds::Theorem theorem_ = bounds::Theorem::kT3;
+  bool depth_aware_ = false;
   bounds::Form form_ = bounds::Form::kTight;
   int k_max_ = 25;
   int every_ = 1;

@@ -17,15 +17,16 @@ class DynamicsModelAdapter final : public ModelAdapter {
   DynamicsModelAdapter(std::unique_ptr<DynamicsModel> model, int fit_rows)
       : model_(std::move(model)), fit_rows_(fit_rows) {}
 
-  ModelFitStats Fit(const EpisodeStore& d_env, std::mt19937_64& rng) override {
-    // All of D_env (Algorithm 2, line 3), or a uniform sample once it outgrows fit_rows.
-    const long n = std::min<long>(d_env.NumSteps(), fit_rows_);
-    if (n < 2) throw std::logic_error("model fit needs at least 2 transitions in D_env");
+  ModelFitStats Fit(const EpisodeStore& d_env, const std::vector<long>& fit_steps, std::mt19937_64& rng) override {
+    // All the listed steps (Algorithm 2, line 3), or a uniform sample of them once they outgrow fit_rows.
+    const long available = static_cast<long>(fit_steps.size());
+    const long n = std::min<long>(available, fit_rows_);
+    if (n < 2) throw std::logic_error("model fit needs at least 2 transitions of D_env to fit on");
     if (data_.rows() != n) data_.Resize(d_env.layout(), static_cast<int>(n));
-    if (n == d_env.NumSteps()) {
-      for (long i = 0; i < n; ++i) d_env.FillTransition(d_env.StepAt(i), data_, static_cast<int>(i));
-    } else {
-      for (long i = 0; i < n; ++i) d_env.FillTransition(d_env.Sample(rng), data_, static_cast<int>(i));
+    std::uniform_int_distribution<long> pick(0, available - 1);
+    for (long i = 0; i < n; ++i) {
+      const long step = n == available ? fit_steps[i] : fit_steps[pick(rng)];
+      d_env.FillTransition(d_env.StepAt(step), data_, static_cast<int>(i));
     }
     const ModelTrainReport report = model_->Train(data_, rng);
     ModelFitStats stats;

@@ -8,6 +8,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "agent/branched_rollout.h"
 #include "agent/episode_store.h"
@@ -26,9 +27,11 @@ struct ModelFitStats {
 
 class ModelAdapter : public RolloutModel {
  public:
-  // Fits the model on D_env by maximum likelihood (line 3), continuing from
-  // its current parameters. Draws only from rng.
-  virtual ModelFitStats Fit(const EpisodeStore& d_env, std::mt19937_64& rng) = 0;
+  // Fits the model on the D_env steps listed in fit_steps (indices in
+  // insertion order, EpisodeStore::StepAt) by maximum likelihood (line 3),
+  // continuing from its current parameters. The trainer leaves out the steps
+  // where eps_m is measured. Draws only from rng.
+  virtual ModelFitStats Fit(const EpisodeStore& d_env, const std::vector<long>& fit_steps, std::mt19937_64& rng) = 0;
   // The underlying ensemble, for the estimators (per-member predictions).
   virtual DynamicsModel& dynamics() = 0;
   // Every parameter, optimiser moment and normaliser, for checkpoints.

@@ -41,7 +41,7 @@ std::string ProgressLog::Header() {
   return "samples,epoch,return_mean,return_std,eps_m,eps_pi,eps_m_prime,slope,k,seed,algo,env,"
          "wall_time,model_train_loss,model_holdout_loss,q_loss,policy_loss,alpha,model_weight,"
          "model_samples,nan_events,eps_m_std_error,eps_m_nll,eps_pi_tv_mean,eps_pi_kl,eps_pi_kl_std_error,"
-         "eps_m_prime_std_error,eps_m_prime_nll,slope_std_error,eps_r,r_max";
+         "eps_m_prime_std_error,eps_m_prime_nll,slope_std_error,eps_r,r_max,eps_m_prime_by_depth";
 }
 
 std::string ProgressLog::Format(const ProgressRow& r) {
@@ -54,7 +54,8 @@ std::string ProgressLog::Format(const ProgressRow& r) {
        "," + std::to_string(r.nan_events) + ",";
   s += F(r.eps_m_std_error) + "," + F(r.eps_m_nll) + "," + F(r.eps_pi_tv_mean) + "," + F(r.eps_pi_kl) + "," +
        F(r.eps_pi_kl_std_error) + "," + F(r.eps_m_prime_std_error) + "," + F(r.eps_m_prime_nll) + "," +
-       F(r.slope_std_error) + "," + F(r.eps_r) + "," + F(r.r_max);
+       F(r.slope_std_error) + "," + F(r.eps_r) + "," + F(r.r_max) + ",";
+  for (size_t j = 0; j < r.eps_m_prime_by_depth.size(); ++j) s += (j ? ";" : "") + F(r.eps_m_prime_by_depth[j]);
   return s;
 }
 

@@ -49,6 +49,7 @@ struct ProgressRow {
   double slope_std_error = kNotMeasured;
   double eps_r = kNotMeasured;
   double r_max = kNotMeasured;
+  std::vector<double> eps_m_prime_by_depth;  // E_1..E_kmax, written `;`-separated in one column.
 };
 
 class ProgressLog {

@@ -17,7 +17,8 @@
 namespace m3po::agent {
 namespace {
 
-constexpr std::uint32_t kCheckpointVersion = 3;  // 2: pi_D, live estimates and slope points; 3: estimators' own generator.
+// 2: pi_D, live estimates and slope points; 3: estimators' own generator; 4: per-depth errors.
+constexpr std::uint32_t kCheckpointVersion = 4;
 constexpr int kRolloutBatch = 4096;  // Rows per model call in branched rollouts.
 
 double Seconds(std::chrono::steady_clock::time_point since) {
@@ -121,6 +122,16 @@ void EstimateSettings::Validate() const {
   reward_error.Validate();
   r_max.Validate();
   slope.Validate();
+  depth.Validate();
+}
+
+bool IsEpsMHoldout(long step, double share) {
+  // splitmix64's finaliser: consecutive indices map to independent-looking uniforms.
+  std::uint64_t z = static_cast<std::uint64_t>(step) + 0x9e3779b97f4a7c15ull;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) * 0x1.0p-53 < share;
 }
 
 Trainer::Trainer(const TrainerSettings& settings, const std::string& out_dir) : Trainer(settings, out_dir, false) {}
@@ -298,7 +309,10 @@ void Trainer::EnvStep() {
 
 void Trainer::FitModel() {
   const auto t0 = std::chrono::steady_clock::now();
-  const ModelFitStats stats = model_->Fit(d_env_, rng_);
+  fit_steps_.clear();
+  for (long i = 0; i < d_env_.NumSteps(); ++i)
+    if (!IsEpsMHoldout(i, settings_.eps_m_holdout)) fit_steps_.push_back(i);
+  const ModelFitStats stats = model_->Fit(d_env_, fit_steps_, rng_);
   if (!stats.finite) {
     ++nan_events_;
     ++consecutive_failures_;
@@ -320,8 +334,12 @@ void Trainer::FitModel() {
 
 KDecision DecideK(const KSchedule& schedule, int epoch, const LiveEstimates& e, double gamma, int previous_k) {
   if (!schedule.NeedsEstimates()) return schedule.At(epoch, nullptr, previous_k);
-  const bool ready = std::isfinite(e.eps_pi) && std::isfinite(e.eps_m_prime) &&
-                     (schedule.theorem() != bounds::Theorem::kT7 || (std::isfinite(e.eps_r) && std::isfinite(e.r_max)));
+  bool ready = std::isfinite(e.eps_pi) && std::isfinite(e.eps_m_prime) &&
+               (schedule.theorem() != bounds::Theorem::kT7 || (std::isfinite(e.eps_r) && std::isfinite(e.r_max)));
+  if (schedule.depth_aware()) {
+    ready = ready && static_cast<int>(e.eps_m_prime_by_depth.size()) >= schedule.MaxK();
+    for (double v : e.eps_m_prime_by_depth) ready = ready && std::isfinite(v);
+  }
   if (!ready) {
     KDecision d;
     d.k = std::clamp(previous_k, 1, schedule.MaxK());
@@ -333,6 +351,7 @@ KDecision DecideK(const KSchedule& schedule, int epoch, const LiveEstimates& e, 
   est.eps_m_prime = e.eps_m_prime;
   est.eps_r = e.eps_r;
   est.r_max = e.r_max;
+  est.eps_m_prime_by_depth = e.eps_m_prime_by_depth;
   est.gamma = gamma;
   return schedule.At(epoch, &est, previous_k);
 }
@@ -346,9 +365,10 @@ KDecision Trainer::Decide() const { return DecideK(schedule_, epoch_, estimates_
 //          quantile over histories (the max of Definition 2); KL(pi_D || pi_phi) mean logged too;
 //   eps_m' the model's smoothed TV (model_error.h) on the D_env rows added since its last fit
 //          (current policy, not trained on); nan with fewer than min_fresh_rows;
-//   eps_m  the same on model_rows uniform samples of the older rows (pi_D's data, but in the
-//          model's training set apart from its own held-out split: biased low);
+//   eps_m  the same on model_rows uniform samples of the eps_m_holdout rows of D_env (pi_D's
+//          data), which no fit ever uses (IsEpsMHoldout);
 //   eps_r  mean |r - r_theta| on the eps_m rows; r_max from all D_env rewards;
+//   E_j    ProbeErrorByDepth from the fresh rows (the eps_m' data), j = 1..depth k_max;
 //   slope  SlopeWindow over the epochs' (eps_pi, eps_m') points.
 void Trainer::Estimate() {
   const EstimateSettings& es = est_settings_;
@@ -390,7 +410,7 @@ void Trainer::Estimate() {
   if (model_fitted_) {
     DynamicsModel& model = model_->dynamics();
     const long fresh = std::min<long>({since_fit_, n_env, static_cast<long>(es.model_rows)});
-    const long old = n_env - std::min<long>(since_fit_, n_env);
+    const long fresh_all = std::min<long>(since_fit_, n_env);
     if (fresh >= es.min_fresh_rows) {
       est_batch_.Resize(layout_, static_cast<int>(fresh));
       for (long i = 0; i < fresh; ++i) d_env_.FillTransition(d_env_.StepAt(n_env - fresh + i), est_batch_, static_cast<int>(i));
@@ -401,16 +421,25 @@ void Trainer::Estimate() {
       e.eps_m_prime_std_error = m.tv.std_error;
       e.eps_m_prime_nll = m.nll.mean;
     }
-    if (old >= 2) {
+    holdout_steps_.clear();
+    for (long i = 0; i < n_env; ++i)
+      if (IsEpsMHoldout(i, settings_.eps_m_holdout)) holdout_steps_.push_back(i);
+    if (holdout_steps_.size() >= 2) {
       est_batch_.Resize(layout_, es.model_rows);
-      std::uniform_int_distribution<long> pick(0, old - 1);
-      for (int i = 0; i < es.model_rows; ++i) d_env_.FillTransition(d_env_.StepAt(pick(estimate_rng_)), est_batch_, i);
+      std::uniform_int_distribution<size_t> pick(0, holdout_steps_.size() - 1);
+      for (int i = 0; i < es.model_rows; ++i)
+        d_env_.FillTransition(d_env_.StepAt(holdout_steps_[pick(estimate_rng_)]), est_batch_, i);
       const estimators::ModelErrorEstimate m =
           ModelErrorOn(model, est_batch_, es.model_error, es.reward_error, estimate_rng_, &e.eps_r);
       e.eps_m = m.tv.mean;
       e.eps_m_std_error = m.tv.std_error;
       e.eps_m_nll = m.nll.mean;
     }
+    DepthProbeSettings probe = es.depth;
+    if (schedule_.depth_aware()) probe.k_max = std::max(probe.k_max, schedule_.MaxK());
+    for (const estimators::ModelErrorEstimate& d :
+         ProbeErrorByDepth(d_env_, n_env - fresh_all, model, probe, es.model_error, estimate_rng_))
+      e.eps_m_prime_by_depth.push_back(d.tv.mean);
   }
 
   if (std::isfinite(e.eps_pi) && std::isfinite(e.eps_m_prime)) {
@@ -504,6 +533,7 @@ void Trainer::Evaluate() {
   row.slope_std_error = e.slope_std_error;
   row.eps_r = e.eps_r;
   row.r_max = e.r_max;
+  row.eps_m_prime_by_depth = e.eps_m_prime_by_depth;
   log_.Append(row);
   last_return_ = res.return_mean;
   q_loss_sum_ = policy_loss_sum_ = 0;
@@ -553,6 +583,7 @@ void Trainer::SaveCheckpoint() {
   w.Pod(static_cast<std::uint8_t>(pi_d_fitted_));
   w.String(pi_d_ ? pi_d_->EncodeState() : std::string());
   for (double* f : Fields(estimates_)) w.Pod(*f);
+  w.Vector(estimates_.eps_m_prime_by_depth);
   w.Vector(slope_points_);
   log_.Save(w);
   w.Tag("end");
@@ -615,6 +646,7 @@ void Trainer::LoadCheckpoint() {
   const std::string pi_d_state = r.String();
   if (pi_d_) pi_d_->DecodeState(pi_d_state, path + " (pi_D)");
   for (double* f : Fields(estimates_)) *f = r.Pod<double>();
+  estimates_.eps_m_prime_by_depth = r.Vector<double>();
   slope_points_ = r.Vector<double>();
   if (slope_points_.size() % 3 != 0) r.Fail("slope points are not (eps_pi, eps_m', std error) triples");
   slope_window_.Reset();

@@ -19,6 +19,7 @@
 #include "agent/behaviour_cloning.h"
 #include "agent/branch_store.h"
 #include "agent/branched_rollout.h"
+#include "agent/depth_probe.h"
 #include "agent/episode_store.h"
 #include "agent/k_schedule.h"
 #include "agent/model_adapter.h"
@@ -58,6 +59,7 @@ struct EstimateSettings {
   estimators::RewardErrorSettings reward_error;
   estimators::RMaxSettings r_max;                // 10% relative margin.
   estimators::SlopeWindowSettings slope;         // last 20 epochs, OLS.
+  DepthProbeSettings depth;                      // 128 starts, depths 1..10 (more if the schedule needs).
   void Validate() const;
 };
 
@@ -69,7 +71,13 @@ struct LiveEstimates {
   double eps_m_prime = kNotMeasured, eps_m_prime_std_error = kNotMeasured, eps_m_prime_nll = kNotMeasured;
   double slope = kNotMeasured, slope_std_error = kNotMeasured;
   double eps_r = kNotMeasured, r_max = kNotMeasured;
+  std::vector<double> eps_m_prime_by_depth;  // E_j, j = 1..; empty until measured.
 };
+
+// Whether D_env's step `step` (insertion order) is one of the eps_m rows no
+// model fit uses: a fixed hash of the index below `share`, so the split needs
+// no generator, never changes as D_env grows, and survives resumes.
+bool IsEpsMHoldout(long step, double share);
 
 // The k of the next epoch: schedule.At for every schedule; for bound, on the
 // latest estimates (eps_pi, eps_m', and eps_r, r_max for Theorem 7) with the
@@ -156,6 +164,7 @@ class Trainer {
   bool pi_d_fitted_ = false;
   LiveEstimates estimates_;
   std::vector<double> slope_points_;  // (eps_pi, eps_m', std error) triples fed to slope_window_.
+  std::vector<long> fit_steps_, holdout_steps_;  // D_env steps the model fits on / eps_m is measured on.
 
   // Scratch.
   std::chrono::steady_clock::time_point session_start_;

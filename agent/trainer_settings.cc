@@ -146,6 +146,7 @@ void TrainerSettings::Validate() const {
   Within("model_holdout", model_holdout, 0.0, 0.5);
   AtLeast("model_max_epochs", model_max_epochs, 1);
   AtLeast("model_fit_rows", model_fit_rows, 1);
+  Within("eps_m_holdout", eps_m_holdout, 0.0, 0.5);
   AtLeast("max_nan_failures", max_nan_failures, 1);
 }
 

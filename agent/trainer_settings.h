@@ -57,6 +57,8 @@ struct TrainerSettings {
   double model_holdout = 0.2;           // Held-out share for early termination (MBPO: 0.2).
   int model_max_epochs = 100;           // Cap on passes per refit (early termination usually stops sooner).
   int model_fit_rows = 100000;          // A refit uses all of D_env up to this many rows, else a uniform sample.
+  double eps_m_holdout = 0.1;           // Share of D_env no model fit ever uses: eps_m is measured on it
+                                        // (chosen by a hash of each step's index; 0: eps_m not measured).
 
   // Safety.
   int max_nan_failures = 5;             // Consecutive non-finite updates tolerated before the run stops.
@@ -72,7 +74,7 @@ template <typename Visitor>
 void VisitSettings(TrainerSettings& s, Visitor&& v) {
   v("env", s.env, "environment name (m3po env list)");
   v("algo", s.algo, "m3po | m2po | pearl");
-  v("k-schedule", s.k_schedule, "fixed:K | linear:x,y,a,b | m3po-h:a,b | bound[:theorem=3|7,form=tight,kmax=N,every=E]");
+  v("k-schedule", s.k_schedule, "fixed:K | linear:x,y,a,b | m3po-h:a,b | bound[:theorem=3|7|depth,form=tight,kmax=N,every=E]");
   v("seed", s.seed, "base seed of every generator");
   v("threads", s.threads, "OpenMP threads of the model fit, 0 = all cores (results do not depend on it)");
   v("epochs", s.epochs, "N: training epochs");
@@ -108,6 +110,7 @@ void VisitSettings(TrainerSettings& s, Visitor&& v) {
   v("model-holdout", s.model_holdout, "held-out share of D_env for early termination, in [0, 0.5]");
   v("model-max-epochs", s.model_max_epochs, "cap on passes over D_env per model refit");
   v("model-fit-rows", s.model_fit_rows, "rows of D_env a model refit uses at most");
+  v("eps-m-holdout", s.eps_m_holdout, "share of D_env the model never fits on, where eps_m is measured, in [0, 0.5]");
   v("max-nan-failures", s.max_nan_failures, "consecutive non-finite updates before the run stops");
 }
 

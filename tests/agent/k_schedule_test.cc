@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <stdexcept>
+
+#include "bounds/depth_aware.h"
 
 namespace m3po::agent {
 namespace {
@@ -54,6 +57,48 @@ TEST(KScheduleTest, BoundPicksOneWhenModelErrorExceedsPolicyShift) {
   EXPECT_GT(s.At(0, &est).k, 1);
 }
 
+// Per-depth errors that are small for short branches and grow fast beyond
+// depth 4: the depth-aware discrepancy has an interior argmin, which the
+// schedule must find (checked against a scan of bounds::DepthAwareDiscrepancy).
+TEST(KScheduleTest, DepthAwareBoundFindsTheInteriorArgmin) {
+  const KSchedule s = KSchedule::Parse("bound:theorem=depth,form=tight,kmax=10");
+  EXPECT_TRUE(s.depth_aware());
+  ScheduleEstimates est;
+  est.gamma = 0.9;
+  est.eps_pi = 0.05;
+  est.eps_m_prime = 0.05;
+  for (int j = 1; j <= 10; ++j) est.eps_m_prime_by_depth.push_back(j <= 4 ? 0.01 * j : 0.04 + 0.12 * (j - 4));
+  bounds::DepthAwareInputs in;
+  in.gamma = est.gamma;
+  in.eps_pi = est.eps_pi;
+  in.eps_m_prime_by_depth = est.eps_m_prime_by_depth;
+  in.kind = bounds::DepthErrorKind::kCumulative;
+  int best_k = 1;
+  double best = 1e300;
+  for (int k = 1; k <= 10; ++k) {
+    in.k = k;
+    const double c = bounds::DepthAwareDiscrepancy(bounds::Form::kTight, in);
+    if (c < best) best = c, best_k = k;
+  }
+  ASSERT_GT(best_k, 1);
+  ASSERT_LT(best_k, 10);
+  EXPECT_EQ(s.At(0, &est).k, best_k);
+  // Model error compounding faster per depth than the policy shift: k = 1.
+  for (int j = 1; j <= 10; ++j) est.eps_m_prime_by_depth[j - 1] = std::min(1.0, 0.3 * j);
+  EXPECT_EQ(s.At(0, &est).k, 1);
+  // A flat cumulative error (no compounding) makes longer branches cheaper: k = kmax.
+  est.eps_m_prime_by_depth.assign(10, 0.5);
+  EXPECT_EQ(s.At(0, &est).k, 10);
+  // Too few depths for kmax is an error naming the estimate.
+  est.eps_m_prime_by_depth.resize(3);
+  try {
+    s.At(0, &est);
+    FAIL() << "expected a throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("eps_m_prime_by_depth"), std::string::npos) << e.what();
+  }
+}
+
 TEST(KScheduleTest, BoundNeedsEstimatesAndKeepsKBetweenChoices) {
   const KSchedule s = KSchedule::Parse("bound:every=5,kmax=10");
   EXPECT_THROW(s.At(0), std::invalid_argument);
@@ -70,7 +115,7 @@ TEST(KScheduleTest, BoundNeedsEstimatesAndKeepsKBetweenChoices) {
 
 TEST(KScheduleTest, ToStringRoundTrips) {
   for (const char* spec : {"fixed:3", "linear:1,25,20,100", "m3po-h:80,130",
-                           "bound:theorem=7,form=tight,kmax=12,every=2"}) {
+                           "bound:theorem=7,form=tight,kmax=12,every=2", "bound:theorem=depth,form=series,kmax=8,every=1"}) {
     const KSchedule s = KSchedule::Parse(spec);
     EXPECT_EQ(s.ToString(), spec);
     EXPECT_EQ(KSchedule::Parse(s.ToString()).ToString(), spec);
@@ -92,7 +137,8 @@ TEST(KScheduleTest, BadSpecsNameTheProblem) {
   EXPECT_NE(message("linear:5,1,0,10").find("x <= y"), std::string::npos);
   EXPECT_NE(message("linear:1,5,10,10").find("a < b"), std::string::npos);
   EXPECT_NE(message("m3po-h:1").find("two values"), std::string::npos);
-  EXPECT_NE(message("bound:theorem=2").find("3 or 7"), std::string::npos);
+  EXPECT_NE(message("bound:theorem=2").find("3, 7 or depth"), std::string::npos);
+  EXPECT_NE(message("bound:theorem=depth,form=published").find("no published form"), std::string::npos);
   EXPECT_NE(message("bound:colour=red").find("unknown option"), std::string::npos);
   EXPECT_NE(message("exponential:2").find("unknown schedule"), std::string::npos);
 }

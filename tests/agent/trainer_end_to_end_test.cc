@@ -32,6 +32,9 @@ TrainerSettings Budget(unsigned long seed) {
   s.ensemble_size = 5;
   s.elites = 3;
   s.model_max_epochs = 20;
+  // MBPO's 0.05 is unstable at this budget (docs/results.md: 26/38/20 at 3000 samples over three
+  // seeds, against 78/57/49 at 0.5).
+  s.real_ratio = 0.5;
   s.threads = 0;  // The ensemble fit on every core (results do not depend on it).
   return s;
 }

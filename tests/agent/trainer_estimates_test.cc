@@ -114,6 +114,47 @@ TEST(TrainerEstimatesTest, ShortM3poRunLogsEstimatesAndTheBoundK) {
   EXPECT_EQ(cols["slope"][1], "nan");  // Two points: not identifiable yet.
 }
 
+TEST(TrainerEstimatesTest, DepthAwareRunLogsThePerDepthErrorsAndChoosesKFromThem) {
+  TrainerSettings s = Short("m3po");
+  s.k_schedule = "bound:theorem=depth,kmax=4";
+  const std::string d = TempDir("depth");
+  Trainer t(s, d);
+  t.Run(nullptr, 1);
+  const LiveEstimates e = t.estimates();
+  ASSERT_EQ(e.eps_m_prime_by_depth.size(), 10u);  // EstimateSettings' depths (>= the schedule's kmax).
+  for (double v : e.eps_m_prime_by_depth) {
+    EXPECT_GE(v, 0.0);
+    EXPECT_LE(v, 1.0);
+  }
+  const int want_k = DecideK(KSchedule::Parse(s.k_schedule), 1, e, s.gamma, 1).k;
+  t.Run(nullptr);
+  auto cols = Columns(d + "/progress.csv");
+  ASSERT_EQ(cols["k"].size(), 2u);
+  EXPECT_EQ(cols["k"][1], std::to_string(want_k));
+  // The column holds the ten values, `;`-separated, of the row's epoch.
+  std::stringstream cell(cols["eps_m_prime_by_depth"][0]);
+  std::string v;
+  int n = 0;
+  for (; std::getline(cell, v, ';'); ++n) EXPECT_NEAR(std::stod(v), e.eps_m_prime_by_depth[n], 1e-8);  // %.9g
+  EXPECT_EQ(n, 10);
+}
+
+TEST(EpsMHoldoutTest, IsAFixedShareOfTheStepsIndependentOfOrder) {
+  for (double share : {0.0, 0.1, 0.3}) {
+    long held = 0;
+    for (long i = 0; i < 100000; ++i) held += IsEpsMHoldout(i, share);
+    EXPECT_NEAR(held / 1e5, share, 0.005) << share;
+  }
+  // Deterministic, and neighbours are not correlated (no stride pattern).
+  long both = 0, first = 0;
+  for (long i = 0; i < 100000; ++i) {
+    EXPECT_EQ(IsEpsMHoldout(i, 0.1), IsEpsMHoldout(i, 0.1));
+    first += IsEpsMHoldout(i, 0.1);
+    both += IsEpsMHoldout(i, 0.1) && IsEpsMHoldout(i + 1, 0.1);
+  }
+  EXPECT_NEAR(static_cast<double>(both) / first, 0.1, 0.01);
+}
+
 TEST(TrainerEstimatesTest, PearlLeavesTheEstimatesNan) {
   TrainerSettings s = Short("pearl");
   s.epochs = 1;

@@ -63,7 +63,7 @@ TEST(TrainCommandTest, BadInputExitsNonZeroNamingTheProblem) {
   EXPECT_NE(r.err.find("x <= y"), std::string::npos) << r.err;
   r = RunM3po("train --env point-mass --k-schedule bound:theorem=5 --out " + Dir("bad3"));
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.err.find("must be 3 or 7"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("must be 3, 7 or depth"), std::string::npos) << r.err;
   r = RunM3po("train --env point-mass --epochs many --out " + Dir("bad4"));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("epochs"), std::string::npos) << r.err;

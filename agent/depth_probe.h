@@ -1,0 +1,40 @@
+// Per-depth model error on real data (issue 8): the error E_j of the model's
+// j-step open-loop predictions along recorded action sequences, j = 1..k_max,
+// from starts among recent D_env steps (the current policy's data, so E_j is
+// the kCumulative profile of bounds/depth_aware.h).
+//
+// Each start (e, t) needs k_max real steps after it in its episode. One
+// elite, drawn per row, steps from the real window and o_t on the recorded
+// actions a_t..a_{t+k_max-1}, sampling each (r, o') from its Gaussian and
+// appending the sampled step to the window, as a branch does. At depth j the
+// row's Gaussian over (r_{t+j-1}, o_{t+j} - o_t) is compared with the real
+// value by the smoothed TV of estimators/model_error.h; estimators/
+// depth_error.h explains why this over- rather than under-estimates the
+// j-step error. Depth 1 is eps_m' with one member per row instead of the
+// elites' mixture (so, by convexity, never below it in expectation).
+#pragma once
+
+#include <random>
+#include <vector>
+
+#include "agent/dynamics_model.h"
+#include "agent/episode_store.h"
+#include "estimators/model_error.h"
+
+namespace m3po::agent {
+
+struct DepthProbeSettings {
+  int starts = 128;  // Rows per depth, >= 2.
+  int k_max = 10;    // Depths 1..k_max, >= 1.
+  void Validate() const;
+};
+
+// Starts are drawn uniformly (rng) from the steps first_step..NumSteps()-1
+// that have k_max real steps after them in their episode; draws from rng
+// only. Empty result when there is no such step.
+std::vector<estimators::ModelErrorEstimate> ProbeErrorByDepth(const EpisodeStore& d_env, long first_step,
+                                                              DynamicsModel& model, const DepthProbeSettings& probe,
+                                                              const estimators::ModelErrorSettings& error,
+                                                              std::mt19937_64& rng);
+
+}  // namespace m3po::agent
