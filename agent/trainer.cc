@@ -469,6 +469,7 @@ void Trainer::PolicyUpdates(int count) {
   for (int g = 0; g < count; ++g) {
     for (int i = 0; i < n - n_model; ++i) d_env_.FillTransition(d_env_.Sample(rng_), batch_, i);
     for (int i = n - n_model; i < n; ++i) d_model_.FillTransition(d_model_.Sample(rng_), batch_, i);
+    if (hooks_.before_policy_update) hooks_.before_policy_update(samples(), g, batch_);
     const SacStats st = sac_->Update(batch_, rng_);
     if (!st.finite || !st.parameters_finite) {
       ++nan_events_;

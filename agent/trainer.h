@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <ostream>
 #include <random>
@@ -86,6 +87,14 @@ bool IsEpsMHoldout(long step, double share);
 KDecision DecideK(const KSchedule& schedule, int epoch, const LiveEstimates& estimates, double gamma,
                   int previous_k);
 
+// Extension points for instrumentation and fault-injection tests; none by
+// default. Not saved in checkpoints: set them again after Resume.
+struct TrainerHooks {
+  // Called with the sample count and the update's index within its step
+  // (0..G-1) on every policy batch just before its SAC update; may modify it.
+  std::function<void(long samples, int update, TransitionBatch& batch)> before_policy_update;
+};
+
 class Trainer {
  public:
   // A new run in out_dir (created if missing). Refuses a directory that
@@ -100,6 +109,7 @@ class Trainer {
   // std::runtime_error when non-finite updates repeat max_nan_failures
   // times in a row (the checkpoints of earlier epochs stay).
   void Run(std::ostream* status, int max_epochs = -1);
+  void set_hooks(TrainerHooks hooks) { hooks_ = std::move(hooks); }
 
   const TrainerSettings& settings() const { return settings_; }
   const ProgressLog& log() const { return log_; }
@@ -173,6 +183,7 @@ class Trainer {
   Eigen::MatrixXf act_obs_, act_action_;
   Eigen::VectorXd env_action_;
   TransitionBatch batch_, est_batch_;
+  TrainerHooks hooks_;
 };
 
 }  // namespace m3po::agent

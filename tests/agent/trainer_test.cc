@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "tiny_trainer_settings.h"
@@ -137,6 +139,62 @@ TEST(TrainerTest, CorruptCheckpointIsAnErrorNamingTheFile) {
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("checkpoint.bin"), std::string::npos) << e.what();
   }
+}
+
+// Issue 7's NaN guard, exercised by writing NaN into the rewards of chosen
+// policy batches (TrainerHooks): the update is skipped and logged, training
+// goes on; max_nan_failures in a row end the run with a message naming
+// events.log, and the checkpoint of the last finished epoch stays loadable.
+TEST(TrainerTest, NonFiniteUpdatesAreSkippedLoggedAndRepeatedOnesStopTheRun) {
+  TrainerSettings s = Tiny("pearl");
+  s.max_nan_failures = 3;
+  const std::string d = TempDir("nan_skip");
+  {
+    Trainer t(s, d);
+    int poisoned = 0;
+    t.set_hooks({[&](long samples, int, TransitionBatch& b) {
+      if (samples == 100 || samples == 101) {  // two failures in a row, then good updates again
+        b.reward(0) = std::numeric_limits<float>::quiet_NaN();
+        ++poisoned;
+      }
+    }});
+    t.Run(nullptr);
+    EXPECT_EQ(poisoned, 2);
+    EXPECT_EQ(t.epoch(), 3);
+  }
+  const std::string events = Slurp(d + "/events.log");
+  EXPECT_EQ(std::count(events.begin(), events.end(), '\n'), 2) << events;
+  EXPECT_NE(events.find("non-finite"), std::string::npos) << events;
+  // The last row's nan_events column counts both.
+  std::istringstream csv(Slurp(d + "/progress.csv"));
+  std::string header, line, last;
+  std::getline(csv, header);
+  while (std::getline(csv, line)) last = line;
+  const auto column = [](const std::string& row, int i) {
+    std::stringstream ls(row);
+    std::string c;
+    for (int k = 0; k <= i; ++k) std::getline(ls, c, ',');
+    return c;
+  };
+  int nan_col = 0;
+  while (nan_col < 100 && column(header, nan_col) != "nan_events") ++nan_col;
+  EXPECT_EQ(column(last, nan_col), "2");
+
+  const std::string stop = TempDir("nan_stop");
+  Trainer t(s, stop);
+  t.set_hooks({[](long samples, int, TransitionBatch& b) {
+    if (samples > 150) b.reward.setConstant(std::numeric_limits<float>::infinity());  // from epoch 1 on
+  }});
+  try {
+    t.Run(nullptr);
+    FAIL() << "expected the run to stop";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("3 non-finite updates in a row"), std::string::npos) << what;
+    EXPECT_NE(what.find("events.log"), std::string::npos) << what;
+  }
+  std::unique_ptr<Trainer> resumed = Trainer::Resume(stop);  // epoch 0's checkpoint survives
+  EXPECT_EQ(resumed->epoch(), 1);
 }
 
 }  // namespace
