@@ -1,4 +1,5 @@
 #include "agent/progress_log.h"
+#include "tests/support/read_file.h"
 
 #include <gtest/gtest.h>
 
@@ -10,13 +11,6 @@
 
 namespace m3po::agent {
 namespace {
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 TEST(ProgressLogTest, HeaderStartsWithTheRequiredColumnsInOrder) {
   const std::string required =
@@ -51,7 +45,7 @@ TEST(ProgressLogTest, AppendRewritesTheWholeFileAndSurvivesSaveLoad) {
     r.samples = 1000 * (i + 1);
     log.Append(r);
   }
-  const std::string text = Slurp(path);
+  const std::string text = m3po::testing::ReadFile(path);
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 4);
   EXPECT_EQ(text.rfind(ProgressLog::Header() + "\n", 0), 0u);
   std::ifstream tmp(path + ".tmp");
@@ -66,7 +60,7 @@ TEST(ProgressLogTest, AppendRewritesTheWholeFileAndSurvivesSaveLoad) {
   EXPECT_EQ(back.lines(), log.lines());
   std::remove(path.c_str());
   back.Write();
-  EXPECT_EQ(Slurp(path), text);
+  EXPECT_EQ(m3po::testing::ReadFile(path), text);
   std::remove(path.c_str());
 }
 

@@ -9,16 +9,10 @@
 #include <sstream>
 
 #include "tiny_trainer_settings.h"
+#include "tests/support/read_file.h"
 
 namespace m3po::agent {
 namespace {
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // progress.csv without the wall_time column (the only one that may differ
 // between an uninterrupted and a resumed run).
@@ -95,11 +89,11 @@ TEST_P(ResumeTest, KilledAndResumedRunGivesTheSameProgress) {
     EXPECT_EQ(t->epoch(), 2);
     t->Run(nullptr);
   }
-  const std::string pa = Slurp(a + "/progress.csv"), pb = Slurp(b + "/progress.csv");
+  const std::string pa = m3po::testing::ReadFile(a + "/progress.csv"), pb = m3po::testing::ReadFile(b + "/progress.csv");
   EXPECT_EQ(std::count(pa.begin(), pa.end(), '\n'), 1 + 360 / 60);
   EXPECT_EQ(WithoutWallTime(pa), WithoutWallTime(pb));
   EXPECT_NE(WithoutWallTime(pa), "");
-  EXPECT_EQ(Slurp(a + "/config.ini"), Slurp(b + "/config.ini"));
+  EXPECT_EQ(m3po::testing::ReadFile(a + "/config.ini"), m3po::testing::ReadFile(b + "/config.ini"));
 }
 
 INSTANTIATE_TEST_SUITE_P(Algos, ResumeTest, ::testing::Values("pearl", "m3po", "m2po"));
@@ -111,7 +105,7 @@ TEST(TrainerTest, DifferentSeedsGiveDifferentRuns) {
   Trainer(s, a).Run(nullptr);
   s.seed = 12;
   Trainer(s, b).Run(nullptr);
-  EXPECT_NE(WithoutWallTime(Slurp(a + "/progress.csv")), WithoutWallTime(Slurp(b + "/progress.csv")));
+  EXPECT_NE(WithoutWallTime(m3po::testing::ReadFile(a + "/progress.csv")), WithoutWallTime(m3po::testing::ReadFile(b + "/progress.csv")));
 }
 
 TEST(TrainerTest, WritesResolvedConfigAndRefusesToOverwriteARun) {
@@ -120,7 +114,7 @@ TEST(TrainerTest, WritesResolvedConfigAndRefusesToOverwriteARun) {
   const std::string d = TempDir("config");
   Trainer(s, d).Run(nullptr);
   TrainerSettings back;
-  LoadSettingsIni(Slurp(d + "/config.ini"), "config.ini", &back);
+  LoadSettingsIni(m3po::testing::ReadFile(d + "/config.ini"), "config.ini", &back);
   EXPECT_EQ(SettingsToIni(back), SettingsToIni(s));
   EXPECT_THROW(Trainer(s, d), std::invalid_argument);
   EXPECT_THROW(Trainer::Resume(TempDir("nothing_here")), std::invalid_argument);
@@ -131,7 +125,7 @@ TEST(TrainerTest, CorruptCheckpointIsAnErrorNamingTheFile) {
   s.epochs = 1;
   const std::string d = TempDir("corrupt");
   Trainer(s, d).Run(nullptr);
-  const std::string bytes = Slurp(d + "/checkpoint.bin");
+  const std::string bytes = m3po::testing::ReadFile(d + "/checkpoint.bin");
   std::ofstream(d + "/checkpoint.bin", std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() / 2);
   try {
     Trainer::Resume(d);
@@ -162,11 +156,11 @@ TEST(TrainerTest, NonFiniteUpdatesAreSkippedLoggedAndRepeatedOnesStopTheRun) {
     EXPECT_EQ(poisoned, 2);
     EXPECT_EQ(t.epoch(), 3);
   }
-  const std::string events = Slurp(d + "/events.log");
+  const std::string events = m3po::testing::ReadFile(d + "/events.log");
   EXPECT_EQ(std::count(events.begin(), events.end(), '\n'), 2) << events;
   EXPECT_NE(events.find("non-finite"), std::string::npos) << events;
   // The last row's nan_events column counts both.
-  std::istringstream csv(Slurp(d + "/progress.csv"));
+  std::istringstream csv(m3po::testing::ReadFile(d + "/progress.csv"));
   std::string header, line, last;
   std::getline(csv, header);
   while (std::getline(csv, line)) last = line;

@@ -9,17 +9,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "support/read_file.h"
+
 namespace m3po::testing {
-namespace {
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-}  // namespace
 
 CommandResult RunM3po(const std::string& args) {
   char dir_template[] = "/tmp/m3po-cli-XXXXXX";
@@ -30,8 +22,8 @@ CommandResult RunM3po(const std::string& args) {
   const int status = std::system(cmd.c_str());
   CommandResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = Slurp(out);
-  r.err = Slurp(err);
+  r.out = ReadFile(out);
+  r.err = ReadFile(err);
   std::remove(out.c_str());
   std::remove(err.c_str());
   rmdir(dir);

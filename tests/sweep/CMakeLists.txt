@@ -1,6 +1,7 @@
 # apps/sweep (m3po_sweep) and `m3po sweep`. The runner is tested against
 # sweep_fake_trainer, a stand-in for `m3po train` that trains nothing.
 add_executable(sweep_fake_trainer fake_trainer.cc)
+target_include_directories(sweep_fake_trainer PRIVATE ${PROJECT_SOURCE_DIR})
 
 set(SWEEP_TEST_DEFS FAKE_TRAINER="$<TARGET_FILE:sweep_fake_trainer>")
 foreach(t sweep_file grid run_status local_runner slurm collect)

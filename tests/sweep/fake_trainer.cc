@@ -21,6 +21,8 @@
 #include <string>
 #include <thread>
 
+#include "tests/support/read_file.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -32,13 +34,6 @@ void WriteAtomically(const std::string& path, const std::string& text) {
     out << text;
   }
   fs::rename(tmp, path);
-}
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 std::map<std::string, std::string> ReadIni(const std::string& path) {
@@ -108,7 +103,7 @@ int main(int argc, char** argv) {
   if (epoch > 0) {
     // Keep the rows of the checkpointed epochs only: a kill between the
     // progress.csv and checkpoint.bin writes left one row too many.
-    std::istringstream old(Slurp(dir + "/progress.csv"));
+    std::istringstream old(m3po::testing::ReadFile(dir + "/progress.csv"));
     std::string line;
     std::getline(old, line);
     while (std::getline(old, line)) {
