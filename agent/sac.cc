@@ -194,8 +194,8 @@ SacStats SacT<T>::Compute(const TransitionBatchT<T>& batch, std::mt19937_64& rng
   FillStandardNormal(rng, &eps_z_);
   z_.array() = enc.mean().array() + enc.log_std().array().exp() * eps_z_.array();
 
-  // 3. Actor and temperature (z detached; Q's parameter gradients from this
-  //    path are discarded below).
+  // 3. Actor and temperature (z detached; Q held fixed: only its input
+  //    gradient is computed).
   x_.leftCols(od) = batch.obs;
   x_.rightCols(ld) = z_;
   policy_.ActorForward(x_);
@@ -212,12 +212,11 @@ SacStats SacT<T>::Compute(const TransitionBatchT<T>& batch, std::mt19937_64& rng
   // The gradient of min(Q1, Q2) goes to the smaller one (Q1 on ties).
   dq1_.array() = (q1_pi_.array() <= q2_pi_.array()).template cast<T>() * (-inv_n);
   dq2_.array() = (q1_pi_.array() > q2_pi_.array()).template cast<T>() * (-inv_n);
-  dy_ = q1_.Backward(dq1_).middleCols(od, ad);
-  dy_ += q2_.Backward(dq2_).middleCols(od, ad);
+  dy_ = q1_.BackwardInput(dq1_).middleCols(od, ad);
+  dy_ += q2_.BackwardInput(dq2_).middleCols(od, ad);
   dlogp_.setConstant(alpha * inv_n);
   SquashedGaussianBackward<T>(policy_.actor_log_std(), eps_u_, y_pi_, dy_, dlogp_, &dmean_, &dlog_std_);
   policy_.ActorBackward(dmean_, dlog_std_, nullptr);
-  nn::ZeroGrads(critic_params_);
   const T alpha_err = logp_mean + static_cast<T>(target_entropy_);
   st.alpha_loss = -static_cast<double>(log_alpha_(0, 0) * alpha_err);
   if (settings_.learn_alpha) log_alpha_grad_(0, 0) = -alpha_err;

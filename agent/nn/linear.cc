@@ -42,11 +42,18 @@ void Linear<T>::BackwardParamsOnly(const MatrixRef<T>& dy) {
 }
 
 template <typename T>
-const Matrix<T>& Linear<T>::Backward(const MatrixRef<T>& dy) {
-  BackwardParamsOnly(dy);
+const Matrix<T>& Linear<T>::BackwardInput(const MatrixRef<T>& dy) {
+  if (dy.rows() != x_.rows() || dy.cols() != w_.cols())
+    throw std::invalid_argument("Linear::Backward: dy shape differs from the last Forward output");
   dx_.resize(dy.rows(), w_.rows());
   dx_.noalias() = dy * w_.transpose();
   return dx_;
+}
+
+template <typename T>
+const Matrix<T>& Linear<T>::Backward(const MatrixRef<T>& dy) {
+  BackwardParamsOnly(dy);
+  return BackwardInput(dy);
 }
 
 template <typename T>

@@ -22,6 +22,9 @@ class Linear {
   const Matrix<T>& Backward(const MatrixRef<T>& dy);
   // As Backward without computing dx (first layer of a network).
   void BackwardParamsOnly(const MatrixRef<T>& dy);
+  // dx = dy W^T only, leaving the parameter gradients alone (a network used
+  // as a fixed function of its input, e.g. Q in SAC's actor loss).
+  const Matrix<T>& BackwardInput(const MatrixRef<T>& dy);
 
   void ZeroGrad();
   // Appends "<prefix>weight" (decayed) and "<prefix>bias".

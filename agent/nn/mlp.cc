@@ -54,13 +54,16 @@ const Matrix<T>& Mlp<T>::Infer(const MatrixRef<T>& x, MlpWorkspace<T>* ws) const
 }
 
 template <typename T>
-const Matrix<T>& Mlp<T>::BackwardHidden(const MatrixRef<T>& dout) {
+const Matrix<T>& Mlp<T>::BackwardHidden(const MatrixRef<T>& dout, bool params) {
   // Returns the gradient w.r.t. the output of linear_[0].
+  const auto through = [params](Linear<T>& l, const MatrixRef<T>& dy) -> const Matrix<T>& {
+    return params ? l.Backward(dy) : l.BackwardInput(dy);
+  };
   const size_t last = linear_.size() - 1;
-  const Matrix<T>* g = &linear_[last].Backward(dout);
+  const Matrix<T>* g = &through(linear_[last], dout);
   g = &act_[last - 1].Backward(*g);
   for (size_t i = last - 1; i >= 1; --i) {
-    g = &linear_[i].Backward(*g);
+    g = &through(linear_[i], *g);
     g = &act_[i - 1].Backward(*g);
   }
   return *g;
@@ -69,13 +72,19 @@ const Matrix<T>& Mlp<T>::BackwardHidden(const MatrixRef<T>& dout) {
 template <typename T>
 const Matrix<T>& Mlp<T>::Backward(const MatrixRef<T>& dout) {
   if (linear_.size() == 1) return linear_[0].Backward(dout);
-  return linear_[0].Backward(BackwardHidden(dout));
+  return linear_[0].Backward(BackwardHidden(dout, true));
 }
 
 template <typename T>
 void Mlp<T>::BackwardParamsOnly(const MatrixRef<T>& dout) {
   if (linear_.size() == 1) return linear_[0].BackwardParamsOnly(dout);
-  linear_[0].BackwardParamsOnly(BackwardHidden(dout));
+  linear_[0].BackwardParamsOnly(BackwardHidden(dout, true));
+}
+
+template <typename T>
+const Matrix<T>& Mlp<T>::BackwardInput(const MatrixRef<T>& dout) {
+  if (linear_.size() == 1) return linear_[0].BackwardInput(dout);
+  return linear_[0].BackwardInput(BackwardHidden(dout, false));
 }
 
 template <typename T>

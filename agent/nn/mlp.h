@@ -41,6 +41,9 @@ class Mlp {
   const Matrix<T>& Backward(const MatrixRef<T>& dout);
   // As Backward, skipping the input gradient (cheaper when x is data).
   void BackwardParamsOnly(const MatrixRef<T>& dout);
+  // Only d input, leaving the parameter gradients alone (about half the
+  // cost of Backward): for a network held fixed, as Q in SAC's actor loss.
+  const Matrix<T>& BackwardInput(const MatrixRef<T>& dout);
 
   void ZeroGrad();
   // Appends "<prefix>linear<i>/weight|bias" for every layer.
@@ -51,7 +54,8 @@ class Mlp {
   std::vector<Linear<T>>& layers() { return linear_; }
 
  private:
-  const Matrix<T>& BackwardHidden(const MatrixRef<T>& dout);  // through all but layer 0.
+  // Through all but layer 0, accumulating parameter gradients if params.
+  const Matrix<T>& BackwardHidden(const MatrixRef<T>& dout, bool params);
   MlpSettings settings_;
   std::vector<Linear<T>> linear_;
   std::vector<Activation<T>> act_;  // act_[i] follows linear_[i], i < hidden.size().

@@ -42,6 +42,21 @@ TEST(Mlp, InferEqualsForwardForEveryActivationAndBatchSize) {
   EXPECT_THROW(single.Infer(MatrixD::Zero(2, 4), &ws), std::invalid_argument);
 }
 
+TEST(Mlp, BackwardInputEqualsBackwardsDxAndLeavesParameterGradientsAlone) {
+  for (const std::vector<int>& hidden : {std::vector<int>{}, std::vector<int>{6, 5}}) {
+    std::mt19937_64 rng(14);
+    Mlp<double> mlp({3, hidden, 2, ActivationKind::kSwish}, rng);
+    const MatrixD x = testing::RandomMatrix(4, 3, rng), c = testing::RandomMatrix(4, 2, rng);
+    mlp.ZeroGrad();
+    mlp.Forward(x);
+    const MatrixD dx = mlp.Backward(c);
+    mlp.ZeroGrad();
+    mlp.Forward(x);
+    EXPECT_TRUE(mlp.BackwardInput(c).isApprox(dx, 1e-15));
+    for (const auto& p : mlp.Parameters()) EXPECT_EQ(p.grad->cwiseAbs().maxCoeff(), 0.0) << p.name;
+  }
+}
+
 TEST(Mlp, GradientsMatchFiniteDifferencesForEveryActivation) {
   for (auto kind : {ActivationKind::kSwish, ActivationKind::kRelu, ActivationKind::kTanh}) {
     std::mt19937_64 rng(11);
