@@ -15,3 +15,4 @@ target_link_libraries(trainer_bench PRIVATE m3po_agent)
 # Meta-policy: SAC update, Act and pi_D fit at halfcheetah shapes (docs/agent.md).
 add_executable(sac_bench sac_bench.cc)
 target_link_libraries(sac_bench PRIVATE m3po_agent)
+target_compile_definitions(sac_bench PRIVATE M3PO_SAC_BENCH_TORCH="${CMAKE_CURRENT_SOURCE_DIR}/sac_bench_torch.py")

@@ -1,15 +1,25 @@
 // Meta-policy timings at halfcheetah-like shapes (|O| = 17, |A| = 6, H = 16,
 // batch 256, SAC's 2 x 256 networks): one SAC Update, Act with 1 row (an
 // environment step) and with many rows (a branched-rollout step), and one
-// behaviour-cloning step of pi_D. Usage: sac_bench [encoder_hidden] [updates].
+// behaviour-cloning step of pi_D. Then the same SAC update in PyTorch
+// (bench/sac_bench_torch.py, through /usr/bin/python3 with OpenBLAS-OpenMP)
+// and the ratio of the median wall times per update.
+// Usage: [SAC_BENCH_THREADS=1] sac_bench [encoder_hidden] [updates] [keep-heap]
+// (updates are timed as 5 repeats of updates / 5; Eigen and torch use
+// SAC_BENCH_THREADS threads, 1 by default as the trainer runs the policy).
 #include <malloc.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstring>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <map>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "agent/behaviour_cloning.h"
 #include "agent/sac.h"
@@ -24,6 +34,10 @@ using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 // Process CPU time: on a shared, loaded machine wall time overstates the cost.
 double CpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
+// Repeats of the timed updates; the comparison uses their median, which a
+// burst of other load on a shared machine moves less than the mean.
+constexpr int kRepeats = 5;
 
 void Fill(std::mt19937_64& rng, TransitionBatch* b) {
   std::normal_distribution<float> g;
@@ -40,6 +54,29 @@ void Fill(std::mt19937_64& rng, TransitionBatch* b) {
   }
 }
 
+// Runs the PyTorch side; its "name value" lines, or an empty map if it failed
+// (its other output is echoed).
+std::map<std::string, std::string> RunTorch(int threads, int updates_per_repeat, int encoder_hidden) {
+  std::map<std::string, std::string> out;
+  const std::string cmd = "LD_LIBRARY_PATH=/usr/lib/x86_64-linux-gnu/openblas-openmp /usr/bin/python3 " +
+                          std::string(M3PO_SAC_BENCH_TORCH) + " " + std::to_string(threads) + " " +
+                          std::to_string(kRepeats) + " " + std::to_string(updates_per_repeat) + " " +
+                          std::to_string(encoder_hidden) + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return out;
+  std::array<char, 512> line;
+  while (fgets(line.data(), line.size(), pipe)) {
+    char name[256], value[256];
+    if (std::sscanf(line.data(), "%255s %255s", name, value) == 2 && (!std::strcmp(name, "torch_version") ||
+                                                                      !std::strcmp(name, "sac_update_ms")))
+      out[name] = value;
+    else
+      std::printf("  torch: %s", line.data());
+  }
+  if (pclose(pipe) != 0) out.clear();
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -53,6 +90,9 @@ int main(int argc, char** argv) {
     mallopt(M_TRIM_THRESHOLD, 256 << 20);
     mallopt(M_MMAP_THRESHOLD, 64 << 20);
   }
+  const char* threads_env = std::getenv("SAC_BENCH_THREADS");
+  const int threads = threads_env ? std::max(1, std::atoi(threads_env)) : 1;
+  Eigen::setNbThreads(threads);
   const WindowLayout layout{17, 6, 16};
   m3po::agent::SacSettings s;
   s.policy.encoder.hidden = encoder_hidden;
@@ -66,12 +106,22 @@ int main(int argc, char** argv) {
               s.batch_size, encoder_hidden, s.policy.encoder.latent_dim, EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION,
               EIGEN_MINOR_VERSION, Eigen::SimdInstructionSetsInUse());
   std::printf("  heap: %s\n", keep_heap ? "freed memory kept (mallopt)" : "glibc defaults");
+  std::printf("  threads: %d (SAC_BENCH_THREADS)\n", threads);
 
   for (int i = 0; i < 5; ++i) sac.Update(batch, rng);  // warm-up
+  const int per_repeat = std::max(1, updates / kRepeats);
+  std::vector<double> repeat_s;
   auto t = Clock::now();
   double cpu = CpuSeconds();
-  for (int i = 0; i < updates; ++i) sac.Update(batch, rng);
-  const double update_s = Since(t) / updates, update_cpu = (CpuSeconds() - cpu) / updates;
+  for (int r = 0; r < kRepeats; ++r) {
+    const auto t_repeat = Clock::now();
+    for (int i = 0; i < per_repeat; ++i) sac.Update(batch, rng);
+    repeat_s.push_back(Since(t_repeat) / per_repeat);
+  }
+  const int timed = kRepeats * per_repeat;
+  const double update_s = Since(t) / timed, update_cpu = (CpuSeconds() - cpu) / timed;
+  std::nth_element(repeat_s.begin(), repeat_s.begin() + kRepeats / 2, repeat_s.end());
+  const double median_update_s = repeat_s[kRepeats / 2];
   std::printf("  Update                 %8.3f ms wall, %8.3f ms CPU   (%.0f updates/s wall)\n", 1e3 * update_s,
               1e3 * update_cpu, 1.0 / update_s);
 
@@ -107,5 +157,15 @@ int main(int argc, char** argv) {
   for (int i = 0; i < 50; ++i) bc.Update(batch, rng);
   std::printf("  BehaviourCloning step  %8.3f ms wall, %8.3f ms CPU\n", 1e3 * Since(t) / 50,
               1e3 * (CpuSeconds() - cpu) / 50);
+
+  const auto torch = RunTorch(threads, per_repeat, encoder_hidden);
+  if (torch.count("sac_update_ms") == 0 || torch.count("torch_version") == 0) {
+    std::printf("SAC update: eigen %.3f ms, torch unavailable\n", 1e3 * median_update_s);
+    return 0;
+  }
+  const double torch_ms = std::atof(torch.at("sac_update_ms").c_str());
+  std::printf("torch %s found (OpenBLAS-OpenMP, %d threads)\n", torch.at("torch_version").c_str(), threads);
+  std::printf("SAC update: eigen %.3f ms, torch %.3f ms, torch/eigen %.2f x\n", 1e3 * median_update_s, torch_ms,
+              torch_ms / (1e3 * median_update_s));
   return 0;
 }
