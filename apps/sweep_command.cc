@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -198,6 +199,27 @@ int RunTask(const Args& args) {
   return Summarise(sw::RunLocal(l.sweep, {*run}, s, std::cout));
 }
 
+// The summary as columns aligned for reading (summary.csv keeps every digit).
+void PrintSummary(const sw::Summary& summary, std::ostream& out) {
+  const auto cells = sw::SummaryCells(summary, [](double v) {
+    std::ostringstream s;
+    s << std::setprecision(6) << v;
+    return s.str();
+  });
+  std::vector<size_t> width(cells[0].size(), 0);
+  for (const auto& row : cells) {
+    for (size_t i = 0; i < row.size(); ++i) width[i] = std::max(width[i], row[i].size());
+  }
+  out << "final results across seeds, at the largest samples every run of the group reached:\n";
+  for (const auto& row : cells) {
+    for (size_t i = 0; i < row.size(); ++i) {
+      // env, algo and k_schedule to the left, the numbers to the right.
+      out << "  " << (i < 3 ? std::left : std::right) << std::setw(static_cast<int>(width[i])) << row[i];
+    }
+    out << std::right << "\n";
+  }
+}
+
 int RunCollect(const Args& args) {
   po::options_description desc = CommonOptions();
   desc.add_options()
@@ -225,6 +247,7 @@ int RunCollect(const Args& args) {
     for (const std::string& m : r.missing) std::cout << " " << m;
     std::cout << "\n";
   }
+  PrintSummary(r.summary, std::cout);
   std::cout << "  wrote " << r.table << "\n";
   for (const std::string& w : r.written) std::cout << "  wrote " << w << "\n";
   for (const std::string& n : r.notes) std::cerr << "note: " << n << "\n";

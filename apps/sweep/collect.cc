@@ -1,10 +1,14 @@
 #include "apps/sweep/collect.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 #include "apps/sweep/run_status.h"
@@ -16,6 +20,110 @@ namespace m3po::sweep {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+constexpr const char* kSummaryFile = "summary.csv";
+
+// The k_schedule column: "none" for pearl, ',' as '/' (the CSVs have no quoting).
+std::string KColumn(const Run& run) {
+  std::string k = run.k_schedule.empty() ? "none" : run.k_schedule;
+  std::replace(k.begin(), k.end(), ',', '/');
+  return k;
+}
+
+// Mean and sample standard deviation (nan for one value). A nan value makes
+// both nan: returns are always measured, so a nan one must show, not vanish.
+std::pair<double, double> MeanAndStd(const std::vector<double>& values) {
+  double sum = 0.0;
+  for (double v : values) sum += v;
+  const double mean = sum / static_cast<double>(values.size());
+  if (values.size() < 2) return {mean, kNan};
+  double squares = 0.0;
+  for (double v : values) squares += (v - mean) * (v - mean);
+  return {mean, std::sqrt(squares / static_cast<double>(values.size() - 1))};
+}
+
+// The mean of the measured (not nan) values; nan when none is (every eps_* of pearl).
+double NanMean(const std::vector<double>& values) {
+  double sum = 0.0;
+  int n = 0;
+  for (double v : values) {
+    if (std::isnan(v)) continue;
+    sum += v;
+    ++n;
+  }
+  return n ? sum / n : kNan;
+}
+
+// The largest samples value at which every run has a row; -1 when there is none.
+long CommonSamples(const std::vector<const RunRows*>& group) {
+  std::set<long> common;
+  for (const plots::ProgressRow& r : group.front()->rows) common.insert(r.samples);
+  for (const RunRows* run : group) {
+    std::set<long> here;
+    for (const plots::ProgressRow& r : run->rows) {
+      if (common.count(r.samples)) here.insert(r.samples);
+    }
+    common = std::move(here);
+  }
+  return common.empty() ? -1 : *common.rbegin();
+}
+
+// The run's last row at samples (a file may repeat a samples value; the last row is the latest word).
+size_t LastRowAt(const std::vector<plots::ProgressRow>& rows, long samples) {
+  size_t at = 0;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].samples == samples) at = i;
+  }
+  return at;
+}
+
+// return_mean of row `at` averaged with the previous evaluation's (the last
+// earlier row with fewer samples), or alone when there is none.
+double LastTwoReturn(const std::vector<plots::ProgressRow>& rows, size_t at) {
+  for (size_t i = at; i-- > 0;) {
+    if (rows[i].samples < rows[at].samples) return 0.5 * (rows[i].return_mean + rows[at].return_mean);
+  }
+  return rows[at].return_mean;
+}
+
+SummaryRow SummariseGroup(const std::vector<const RunRows*>& group, long samples,
+                          const std::vector<plots::Metric>& metrics) {
+  SummaryRow s;
+  s.env = group.front()->run.env;
+  s.algo = group.front()->run.algo;
+  s.k_schedule = KColumn(group.front()->run);
+  s.samples = samples;
+  s.n = static_cast<int>(group.size());
+  std::vector<double> finals, last2s;
+  std::vector<std::vector<double>> metric_values(metrics.size());
+  for (const RunRows* run : group) {
+    const size_t at = LastRowAt(run->rows, samples);
+    finals.push_back(run->rows[at].return_mean);
+    last2s.push_back(LastTwoReturn(run->rows, at));
+    for (size_t m = 0; m < metrics.size(); ++m) metric_values[m].push_back(plots::ValueOf(run->rows[at], metrics[m]));
+  }
+  std::tie(s.final_mean, s.final_std) = MeanAndStd(finals);
+  std::tie(s.last2_mean, s.last2_std) = MeanAndStd(last2s);
+  for (const std::vector<double>& values : metric_values) s.metric_means.push_back(NanMean(values));
+  return s;
+}
+
+// out_dir/summary.csv, every digit kept; returns its path.
+std::string WriteSummary(const Summary& summary, const std::string& out_dir) {
+  std::ostringstream csv;
+  for (const std::vector<std::string>& row : SummaryCells(summary, plots::CsvNumber)) {
+    for (size_t i = 0; i < row.size(); ++i) csv << (i ? "," : "") << row[i];
+    csv << "\n";
+  }
+  const std::string path = (fs::path(out_dir) / kSummaryFile).string();
+  WriteFileAtomically(path, csv.str());
+  return path;
+}
+
+}  // namespace
+
 void CollectSettings::Validate() const {
   if (out_dir.empty()) throw std::invalid_argument("out: a folder is required");
   render.Validate();
@@ -26,6 +134,50 @@ std::string CurveLabel(const SweepFile& sweep, const Run& run) {
   std::string k = run.k_schedule;
   std::replace(k.begin(), k.end(), ',', '/');
   return run.algo + " " + k;
+}
+
+Summary SummariseFinalResults(const std::vector<RunRows>& runs, const std::vector<std::string>& metrics) {
+  Summary summary;
+  std::vector<plots::Metric> parsed;
+  for (const std::string& m : metrics) {
+    const plots::Metric metric = plots::ParseMetric(m);
+    if (metric == plots::Metric::kReturn) continue;
+    summary.metrics.push_back(m);
+    parsed.push_back(metric);
+  }
+  // The groups in order of their first runs: the grid's order.
+  std::vector<std::vector<const RunRows*>> groups;
+  std::map<std::tuple<std::string, std::string, std::string>, size_t> group_of;
+  for (const RunRows& r : runs) {
+    const auto key = std::make_tuple(r.run.env, r.run.algo, r.run.k_schedule);
+    const auto [it, added] = group_of.emplace(key, groups.size());
+    if (added) groups.emplace_back();
+    groups[it->second].push_back(&r);
+  }
+  for (const std::vector<const RunRows*>& group : groups) {
+    const long samples = CommonSamples(group);
+    if (samples < 0) {
+      const Run& first = group.front()->run;
+      summary.notes.push_back("summary: " + first.env + " " + first.algo + " " + KColumn(first) + ": its " +
+                              std::to_string(group.size()) + " runs share no samples value; left out");
+      continue;
+    }
+    summary.groups.push_back(SummariseGroup(group, samples, parsed));
+  }
+  return summary;
+}
+
+std::vector<std::vector<std::string>> SummaryCells(const Summary& summary,
+                                                   const std::function<std::string(double)>& number) {
+  std::vector<std::vector<std::string>> cells = {
+      {"env", "algo", "k_schedule", "samples", "n", "final_mean", "final_std", "last2_mean", "last2_std"}};
+  for (const std::string& m : summary.metrics) cells[0].push_back(m + "_mean");
+  for (const SummaryRow& g : summary.groups) {
+    cells.push_back({g.env, g.algo, g.k_schedule, std::to_string(g.samples), std::to_string(g.n),
+                     number(g.final_mean), number(g.final_std), number(g.last2_mean), number(g.last2_std)});
+    for (double v : g.metric_means) cells.back().push_back(number(v));
+  }
+  return cells;
 }
 
 CollectReport Collect(const SweepFile& sweep, const std::vector<Run>& runs, const CollectSettings& settings) {
@@ -78,18 +230,13 @@ CollectReport Collect(const SweepFile& sweep, const std::vector<Run>& runs, cons
     const std::map<std::string, std::string> grid = {{"run", l.run->name},
                                                      {"algo", l.run->algo},
                                                      {"env", l.run->env},
-                                                     {"k_schedule", l.run->k_schedule.empty() ? "none" : l.run->k_schedule},
+                                                     {"k_schedule", KColumn(*l.run)},
                                                      {"seed", std::to_string(l.run->seed)}};
     for (const auto& row : l.table.rows) {
       for (size_t i = 0; i < columns.size(); ++i) {
         csv << (i ? "," : "") << (index[i] < 0 ? "nan" : row[index[i]]);
       }
-      // k specs may hold ',' ("linear:1,25,20,100"): written with '/' as in the legends.
-      for (const std::string& c : added) {
-        std::string v = grid.at(c);
-        std::replace(v.begin(), v.end(), ',', '/');
-        csv << "," << v;
-      }
+      for (const std::string& c : added) csv << "," << grid.at(c);
       csv << "\n";
       ++report.rows;
     }
@@ -98,6 +245,13 @@ CollectReport Collect(const SweepFile& sweep, const std::vector<Run>& runs, cons
   fs::create_directories(settings.out_dir);
   report.table = (fs::path(settings.out_dir) / kProgressFile).string();
   WriteFileAtomically(report.table, csv.str());
+
+  // The summary, before the figures: it needs no gnuplot, so a drawing error cannot cost it.
+  std::vector<RunRows> collected;
+  for (const Loaded& l : loaded) collected.push_back({*l.run, l.rows});
+  report.summary = SummariseFinalResults(collected, sweep.metrics);
+  report.notes = report.summary.notes;
+  report.written.push_back(WriteSummary(report.summary, settings.out_dir));
   if (!settings.draw) return report;
 
   // The figures: one per (metric, env), one curve per label, mean +- std across seeds.

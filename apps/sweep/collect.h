@@ -1,12 +1,15 @@
-// `m3po sweep collect`: every run's progress.csv in one table, and the
-// comparison curves (mean +- std across seeds) drawn by plots/.
+// `m3po sweep collect`: every run's progress.csv in one table, the final
+// results per group across seeds, and the comparison curves (mean +- std
+// across seeds) drawn by plots/.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "apps/sweep/grid.h"
 #include "apps/sweep/sweep_file.h"
+#include "plots/progress_log.h"
 #include "plots/render.h"
 
 namespace m3po::sweep {
@@ -20,13 +23,56 @@ struct CollectSettings {
   void Validate() const;
 };
 
+// The final results of one (env, algo, k_schedule) group: the runs of a
+// curve (CurveLabel) that have rows.
+struct SummaryRow {
+  std::string env, algo;
+  std::string k_schedule;    // "none" for pearl; ',' written as '/'.
+  long samples = 0;          // The largest samples value at which every run of the group has a row.
+  int n = 0;                 // Runs.
+  // return_mean of each run's last row at `samples`, across runs: mean and
+  // sample standard deviation (nan for one run).
+  double final_mean = 0.0, final_std = 0.0;
+  // The same of each run's average over that row and its previous evaluation
+  // (that row alone when it is the run's first): less noisy than one evaluation.
+  double last2_mean = 0.0, last2_std = 0.0;
+  std::vector<double> metric_means;  // Per Summary::metrics, at that row: mean over the runs that measured it, else nan.
+};
+
+struct Summary {
+  std::vector<std::string> metrics;  // The sweep's metrics other than return.
+  std::vector<SummaryRow> groups;    // In grid order of their first runs.
+  std::vector<std::string> notes;    // Groups left out, and why.
+};
+
+// One run's progress rows as Collect read them.
+struct RunRows {
+  Run run;
+  std::vector<plots::ProgressRow> rows;  // File order.
+};
+
+// The final results of each group, compared at equal samples: a group with a
+// crashed or unfinished run is summarised at the budget all its runs
+// reached. A group whose runs share no samples value is noted, not
+// summarised. metrics are plots::ParseMetric names; "return" is skipped (it
+// has its own columns).
+Summary SummariseFinalResults(const std::vector<RunRows>& runs, const std::vector<std::string>& metrics);
+
+// The header and one row per group of the summary, each number written by
+// `number` (plots::CsvNumber for summary.csv, fewer digits on a screen).
+// Columns: env, algo, k_schedule, samples, n, final_mean, final_std,
+// last2_mean, last2_std, then METRIC_mean per Summary::metrics.
+std::vector<std::vector<std::string>> SummaryCells(const Summary& summary,
+                                                   const std::function<std::string(double)>& number);
+
 struct CollectReport {
   std::string table;                 // out_dir/progress.csv.
+  Summary summary;                   // Also written to out_dir/summary.csv.
   int runs_with_rows = 0;
   std::vector<std::string> missing;  // Runs without a progress.csv (or with no rows).
   long rows = 0;
-  std::vector<std::string> written;  // Every image, data and script file.
-  std::vector<std::string> notes;    // Figures left out, and why.
+  std::vector<std::string> written;  // summary.csv, then every image, data and script file.
+  std::vector<std::string> notes;    // Summary groups and figures left out, and why.
 };
 
 // The legend label of a run: its algo, followed by its k schedule when the
@@ -38,6 +84,7 @@ std::string CurveLabel(const SweepFile& sweep, const Run& run);
 // (first seen first; a column a file lacks is "nan" there) followed by any of
 // run, algo, env, k_schedule, seed that were absent, filled from the grid
 // (k_schedule "none" for pearl).
+// Then writes out_dir/summary.csv (SummariseFinalResults, SummaryCells).
 // Then, for each metric of the sweep file and each env, draws
 // out_dir/METRIC-ENV.png with one curve per label (plots::CurvesFigure). A
 // metric without any measured value for an env is noted, not drawn. Throws

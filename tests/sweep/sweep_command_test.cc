@@ -83,6 +83,10 @@ TEST(SweepCliTest, LocalRunThenCollect) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(Has(r.out, "collected 12 rows from 4 of 4 runs")) << r.out;
   EXPECT_EQ(plots::ReadCsv(dir / "c/progress.csv").rows.size(), 12u);
+  // The summary table: returns 20 and 21 at 300 samples in both groups.
+  EXPECT_TRUE(Has(r.out, "final results across seeds")) << r.out;
+  EXPECT_TRUE(Has(r.out, "20.5   0.707107")) << r.out;
+  EXPECT_TRUE(Has(r.out, "wrote " + dir / "c/summary.csv")) << r.out;
 }
 
 TEST(SweepCliTest, RunTaskRunsOneRunByIndexOrName) {
