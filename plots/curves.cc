@@ -115,7 +115,7 @@ Figure CurvesFigure(const CurvesData& d) {
   gp << "set title 'mean and standard deviation across seeds'\n"
      << "set xlabel 'samples'\n"
      << "set ylabel '" << ColumnOf(d.metric) << "' noenhanced\n"
-     << "set grid\nset key outside right noenhanced\n"
+     << "set grid\nset key below noenhanced\n"  // long sweep labels: the full width, not the plot's
      << "set style fill transparent solid 0.25 noborder\n"
      << "plot ";
   for (size_t g = 0; g < d.groups.size(); ++g) {
