@@ -106,6 +106,23 @@ estimators::ModelErrorEstimate ModelErrorOn(DynamicsModel& model, const Transiti
   return estimators::EstimateEnsembleModelError(means, log_stds, target, settings, rng);
 }
 
+// Standard deviation of each model output (r, o' - o) over D_env, floored at
+// 1e-6 so that a constant output does not give a zero resolution.
+Eigen::VectorXd OutputStd(const EpisodeStore& d) {
+  const int od = d.obs_dim();
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(1 + od), sq = sum, y(1 + od);
+  for (long i = 0; i < d.NumSteps(); ++i) {
+    const StepIndex s = d.StepAt(i);
+    y(0) = d.Reward(s.episode, s.t);
+    y.tail(od) = (d.NextObservation(s.episode, s.t) - d.Observation(s.episode, s.t)).cast<double>();
+    sum += y;
+    sq += y.cwiseProduct(y);
+  }
+  const double n = static_cast<double>(std::max<long>(d.NumSteps(), 1));
+  const Eigen::VectorXd mean = sum / n;
+  return (sq / n - mean.cwiseProduct(mean)).cwiseMax(0.0).cwiseSqrt().cwiseMax(1e-6);
+}
+
 }  // namespace
 
 void EstimateSettings::Validate() const {
@@ -409,6 +426,9 @@ void Trainer::Estimate() {
 
   if (model_fitted_) {
     DynamicsModel& model = model_->dynamics();
+    estimators::ModelErrorSettings error = es.model_error;
+    error.resolution = settings_.eps_resolution;
+    if (settings_.eps_resolution_per_std == 1) error.resolution_per_dim = settings_.eps_resolution * OutputStd(d_env_);
     const long fresh = std::min<long>({since_fit_, n_env, static_cast<long>(es.model_rows)});
     const long fresh_all = std::min<long>(since_fit_, n_env);
     if (fresh >= es.min_fresh_rows) {
@@ -416,7 +436,7 @@ void Trainer::Estimate() {
       for (long i = 0; i < fresh; ++i) d_env_.FillTransition(d_env_.StepAt(n_env - fresh + i), est_batch_, static_cast<int>(i));
       double unused = 0;
       const estimators::ModelErrorEstimate m =
-          ModelErrorOn(model, est_batch_, es.model_error, es.reward_error, estimate_rng_, &unused);
+          ModelErrorOn(model, est_batch_, error, es.reward_error, estimate_rng_, &unused);
       e.eps_m_prime = m.tv.mean;
       e.eps_m_prime_std_error = m.tv.std_error;
       e.eps_m_prime_nll = m.nll.mean;
@@ -430,7 +450,7 @@ void Trainer::Estimate() {
       for (int i = 0; i < es.model_rows; ++i)
         d_env_.FillTransition(d_env_.StepAt(holdout_steps_[pick(estimate_rng_)]), est_batch_, i);
       const estimators::ModelErrorEstimate m =
-          ModelErrorOn(model, est_batch_, es.model_error, es.reward_error, estimate_rng_, &e.eps_r);
+          ModelErrorOn(model, est_batch_, error, es.reward_error, estimate_rng_, &e.eps_r);
       e.eps_m = m.tv.mean;
       e.eps_m_std_error = m.tv.std_error;
       e.eps_m_nll = m.nll.mean;
@@ -438,7 +458,7 @@ void Trainer::Estimate() {
     DepthProbeSettings probe = es.depth;
     if (schedule_.depth_aware()) probe.k_max = std::max(probe.k_max, schedule_.MaxK());
     for (const estimators::ModelErrorEstimate& d :
-         ProbeErrorByDepth(d_env_, n_env - fresh_all, model, probe, es.model_error, estimate_rng_))
+         ProbeErrorByDepth(d_env_, n_env - fresh_all, model, probe, error, estimate_rng_))
       e.eps_m_prime_by_depth.push_back(d.tv.mean);
   }
 

@@ -147,6 +147,10 @@ void TrainerSettings::Validate() const {
   AtLeast("model_max_epochs", model_max_epochs, 1);
   AtLeast("model_fit_rows", model_fit_rows, 1);
   Within("eps_m_holdout", eps_m_holdout, 0.0, 0.5);
+  Within("eps_resolution", eps_resolution, 1e-9, 1e9);
+  if (eps_resolution_per_std != 0 && eps_resolution_per_std != 1) {
+    Range("eps_resolution_per_std", "0 or 1", std::to_string(eps_resolution_per_std));
+  }
   AtLeast("max_nan_failures", max_nan_failures, 1);
 }
 

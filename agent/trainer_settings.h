@@ -59,6 +59,9 @@ struct TrainerSettings {
   int model_fit_rows = 100000;          // A refit uses all of D_env up to this many rows, else a uniform sample.
   double eps_m_holdout = 0.1;           // Share of D_env no model fit ever uses: eps_m is measured on it
                                         // (chosen by a hash of each step's index; 0: eps_m not measured).
+  double eps_resolution = 0.1;          // s of the smoothed TV (estimators/model_error.h) for eps_m, eps_m', E_j ...
+  int eps_resolution_per_std = 0;       // ... in target units (0), or s times each output's std over D_env (1):
+                                        // with many outputs of different scales (MuJoCo) a fixed s saturates TV at 1.
 
   // Safety.
   int max_nan_failures = 5;             // Consecutive non-finite updates tolerated before the run stops.
@@ -111,6 +114,9 @@ void VisitSettings(TrainerSettings& s, Visitor&& v) {
   v("model-max-epochs", s.model_max_epochs, "cap on passes over D_env per model refit");
   v("model-fit-rows", s.model_fit_rows, "rows of D_env a model refit uses at most");
   v("eps-m-holdout", s.eps_m_holdout, "share of D_env the model never fits on, where eps_m is measured, in [0, 0.5]");
+  v("eps-resolution", s.eps_resolution, "resolution s of the smoothed-TV model errors (eps_m, eps_m', E_j), > 0");
+  v("eps-resolution-per-std", s.eps_resolution_per_std,
+    "0: s in target units; 1: s times each output's standard deviation over D_env");
   v("max-nan-failures", s.max_nan_failures, "consecutive non-finite updates before the run stops");
 }
 

@@ -139,6 +139,36 @@ TEST(TrainerEstimatesTest, DepthAwareRunLogsThePerDepthErrorsAndChoosesKFromThem
   EXPECT_EQ(n, 10);
 }
 
+// The smoothed TV tends to 0 as the resolution grows and to 1 as it shrinks
+// (estimators/model_error.h); eps_m, eps_m' and every E_j must follow the setting.
+TEST(TrainerEstimatesTest, EpsResolutionSetsTheSmoothingOfEveryModelError) {
+  const auto measure = [](double resolution, int per_std, const std::string& name) {
+    TrainerSettings s = Short("m3po");
+    s.eps_resolution = resolution;
+    s.eps_resolution_per_std = per_std;
+    Trainer t(s, TempDir(name));
+    t.Run(nullptr, 1);
+    return t.estimates();
+  };
+  for (int per_std : {0, 1}) {
+    const LiveEstimates coarse = measure(1e4, per_std, "coarse"), fine = measure(1e-5, per_std, "fine");
+    const LiveEstimates mid = measure(0.1, per_std, "mid");
+    EXPECT_LT(coarse.eps_m, 1e-3) << per_std;
+    EXPECT_LT(coarse.eps_m_prime, 1e-3) << per_std;
+    EXPECT_GT(fine.eps_m, 0.999) << per_std;
+    EXPECT_GT(fine.eps_m_prime, 0.999) << per_std;
+    ASSERT_FALSE(coarse.eps_m_prime_by_depth.empty());
+    for (size_t j = 0; j < coarse.eps_m_prime_by_depth.size(); ++j) {
+      EXPECT_LT(coarse.eps_m_prime_by_depth[j], 1e-3) << j;
+      EXPECT_GT(fine.eps_m_prime_by_depth[j], 0.999) << j;
+    }
+    EXPECT_GT(mid.eps_m_prime, coarse.eps_m_prime);
+    EXPECT_LT(mid.eps_m_prime, fine.eps_m_prime);
+  }
+  // Per-std differs from absolute at the same s (the point-mass outputs' stds are not 1).
+  EXPECT_NE(measure(0.1, 1, "std").eps_m_prime, measure(0.1, 0, "abs").eps_m_prime);
+}
+
 TEST(EpsMHoldoutTest, IsAFixedShareOfTheStepsIndependentOfOrder) {
   for (double share : {0.0, 0.1, 0.3}) {
     long held = 0;
