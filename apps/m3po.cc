@@ -4,6 +4,7 @@
 #include <iostream>
 #include <string>
 
+#include "agent/heap_tuning.h"
 #include "apps/commands.h"
 
 namespace {
@@ -20,6 +21,7 @@ void PrintUsage(std::ostream& out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  m3po::agent::RetainFreedHeapMemory();
   if (argc < 2) {
     PrintUsage(std::cerr);
     return 2;

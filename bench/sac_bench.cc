@@ -7,8 +7,6 @@
 // Usage: [SAC_BENCH_THREADS=1] sac_bench [encoder_hidden] [updates] [keep-heap]
 // (updates are timed as 5 repeats of updates / 5; Eigen and torch use
 // SAC_BENCH_THREADS threads, 1 by default as the trainer runs the policy).
-#include <malloc.h>
-
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -22,6 +20,7 @@
 #include <vector>
 
 #include "agent/behaviour_cloning.h"
+#include "agent/heap_tuning.h"
 #include "agent/sac.h"
 
 namespace {
@@ -82,14 +81,9 @@ std::map<std::string, std::string> RunTorch(int threads, int updates_per_repeat,
 int main(int argc, char** argv) {
   const int encoder_hidden = argc > 1 ? std::atoi(argv[1]) : 32;
   const int updates = argc > 2 ? std::atoi(argv[2]) : 200;
-  // Eigen allocates its GEMM packing blocks (256 KB at these sizes) on every
-  // product; glibc then trims and regrows the heap each time, and the page
-  // faults cost ~10% (perf). Keeping freed memory avoids that; "keep-heap" on.
+  // "keep-heap": as m3po and trainer_bench run (agent/heap_tuning.h); without it, glibc's defaults.
   const bool keep_heap = argc > 3 && std::strcmp(argv[3], "keep-heap") == 0;
-  if (keep_heap) {
-    mallopt(M_TRIM_THRESHOLD, 256 << 20);
-    mallopt(M_MMAP_THRESHOLD, 64 << 20);
-  }
+  if (keep_heap) m3po::agent::RetainFreedHeapMemory();
   const char* threads_env = std::getenv("SAC_BENCH_THREADS");
   const int threads = threads_env ? std::max(1, std::atoi(threads_env)) : 1;
   Eigen::setNbThreads(threads);

@@ -6,17 +6,19 @@
 //
 // Epoch 0 collects S random steps (no timing); epoch 1 is timed with every
 // part active. --steps S < 1000 times a shorter epoch and scales it to
-// E = 1000 (printed as such). No PyTorch comparison: torch is not installed
-// here (docs/trainer.md).
+// E = 1000 (printed as such). The PyTorch comparison of one SAC update is
+// bench/sac_bench (docs/performance.md).
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
 
+#include "agent/heap_tuning.h"
 #include "agent/trainer.h"
 
 int main(int argc, char** argv) {
+  m3po::agent::RetainFreedHeapMemory();
   std::string env = "halfcheetah-fwd-bwd", algo = "m3po";
   int steps = 1000;
   for (int i = 1; i + 1 < argc; i += 2) {
