@@ -1,7 +1,7 @@
 // End-to-end (issue 7): on point-mass, M3PO's evaluation return after a small
 // budget is clearly above a random policy's, over several seeds. Labelled
-// slow (make sanitize skips it). Measured: M3PO 48.8 and 46.4 against random
-// 27.6 and 27.0 (seeds 0, 1); 124 s of CPU on a loaded 2-core machine.
+// slow (make sanitize skips it). Measured (AVX2 build, real-data ratio 0.5):
+// M3PO 61.2 and 72.2 against random 27.6 and 27.0 (seeds 0, 1); about 60 s.
 #include <gtest/gtest.h>
 
 #include <cstdio>
