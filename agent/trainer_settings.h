@@ -56,7 +56,7 @@ struct TrainerSettings {
   double model_weight_decay = 1e-4;     // Decoupled (AdamW), on weights.
   double model_holdout = 0.2;           // Held-out share for early termination (MBPO: 0.2).
   int model_max_epochs = 100;           // Cap on passes per refit (early termination usually stops sooner).
-  int model_fit_rows = 100000;          // A refit uses all of D_env up to this many rows, else a uniform sample.
+  int model_fit_rows = 100000;          // A refit uses D_env (less the eps_m hold-out) up to this many rows, else a sample.
   double eps_m_holdout = 0.1;           // Share of D_env no model fit ever uses: eps_m is measured on it
                                         // (chosen by a hash of each step's index; 0: eps_m not measured).
   double eps_resolution = 0.1;          // s of the smoothed TV (estimators/model_error.h) for eps_m, eps_m', E_j ...
