@@ -324,11 +324,15 @@ void Trainer::EnvStep() {
   }
 }
 
+void Trainer::ExtendEpsMSplit() {
+  // D_env only grows and a step's side never changes, so only new steps are classified.
+  for (long i = static_cast<long>(fit_steps_.size() + holdout_steps_.size()); i < d_env_.NumSteps(); ++i)
+    (IsEpsMHoldout(i, settings_.eps_m_holdout) ? holdout_steps_ : fit_steps_).push_back(i);
+}
+
 void Trainer::FitModel() {
   const auto t0 = std::chrono::steady_clock::now();
-  fit_steps_.clear();
-  for (long i = 0; i < d_env_.NumSteps(); ++i)
-    if (!IsEpsMHoldout(i, settings_.eps_m_holdout)) fit_steps_.push_back(i);
+  ExtendEpsMSplit();
   const ModelFitStats stats = model_->Fit(d_env_, fit_steps_, rng_);
   if (!stats.finite) {
     ++nan_events_;
@@ -441,9 +445,7 @@ void Trainer::Estimate() {
       e.eps_m_prime_std_error = m.tv.std_error;
       e.eps_m_prime_nll = m.nll.mean;
     }
-    holdout_steps_.clear();
-    for (long i = 0; i < n_env; ++i)
-      if (IsEpsMHoldout(i, settings_.eps_m_holdout)) holdout_steps_.push_back(i);
+    ExtendEpsMSplit();
     if (holdout_steps_.size() >= 2) {
       est_batch_.Resize(layout_, es.model_rows);
       std::uniform_int_distribution<size_t> pick(0, holdout_steps_.size() - 1);

@@ -127,6 +127,7 @@ class Trainer {
   void RunEpoch(std::ostream* status);
   void EnvStep();
   void StartEpisode();
+  void ExtendEpsMSplit();
   void FitModel();
   void Rollouts(int count_steps);
   void PolicyUpdates(int count);
@@ -174,7 +175,9 @@ class Trainer {
   bool pi_d_fitted_ = false;
   LiveEstimates estimates_;
   std::vector<double> slope_points_;  // (eps_pi, eps_m', std error) triples fed to slope_window_.
-  std::vector<long> fit_steps_, holdout_steps_;  // D_env steps the model fits on / eps_m is measured on.
+  // D_env steps the model fits on / eps_m is measured on: derived from D_env (rebuilt after a
+  // resume), extended to its new steps by ExtendEpsMSplit before each use.
+  std::vector<long> fit_steps_, holdout_steps_;
 
   // Scratch.
   std::chrono::steady_clock::time_point session_start_;
