@@ -12,7 +12,6 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -29,6 +28,7 @@
 #include "agent/nn/gaussian_head.h"
 #include "agent/nn/gru.h"
 #include "agent/nn/mlp.h"
+#include "bench/torch_script.h"
 
 namespace nn = m3po::agent::nn;
 using MatrixF = nn::Matrix<float>;
@@ -190,23 +190,6 @@ double GemmGflops(int n, int threads) {
   return 2.0 * n * n * n / us * 1e-3;
 }
 
-std::map<std::string, double> RunTorch(const std::string& script, int threads) {
-  std::map<std::string, double> out;
-  const std::string cmd = "LD_LIBRARY_PATH=/usr/lib/x86_64-linux-gnu/openblas-openmp /usr/bin/python3 " + script +
-                          " " + std::to_string(threads) + " " + std::to_string(g_repeats) + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return out;
-  std::array<char, 512> line;
-  while (fgets(line.data(), line.size(), pipe)) {
-    char name[256];
-    double value;
-    if (std::sscanf(line.data(), "%255s %lf", name, &value) == 2) out[name] = value;
-    else std::printf("  torch: %s", line.data());
-  }
-  pclose(pipe);
-  return out;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -220,15 +203,16 @@ int main(int argc, char** argv) {
   const double meta = MetaModelStep(threads);
   const double flops = MetaModelFlopsPerStep();
   const double peak1 = GemmGflops(1024, 1), peak = GemmGflops(1024, threads);
-  const auto torch = RunTorch(script, threads);
+  const auto torch = m3po::bench::RunTorchScript(script, {std::to_string(threads), std::to_string(g_repeats)});
   auto ratio = [&](const char* key, double eigen_us) {
     const auto it = torch.find(key);
     if (it == torch.end()) {
       std::printf("%-28s eigen %10.1f us   torch   unavailable\n", key, eigen_us);
       return;
     }
-    std::printf("%-28s eigen %10.1f us   torch %10.1f us   torch/eigen %5.2fx\n", key, eigen_us, it->second,
-                it->second / eigen_us);
+    const double torch_us = std::atof(it->second.c_str());
+    std::printf("%-28s eigen %10.1f us   torch %10.1f us   torch/eigen %5.2fx\n", key, eigen_us, torch_us,
+                torch_us / eigen_us);
   };
   if (torch.count("torch_version")) std::printf("torch found (OpenBLAS-OpenMP, %d threads)\n", threads);
   ratio("mbpo_ensemble_train_step", ens);

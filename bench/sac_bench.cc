@@ -8,7 +8,6 @@
 // (updates are timed as 5 repeats of updates / 5; Eigen and torch use
 // SAC_BENCH_THREADS threads, 1 by default as the trainer runs the policy).
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cstring>
 #include <cstdio>
@@ -22,6 +21,7 @@
 #include "agent/behaviour_cloning.h"
 #include "agent/heap_tuning.h"
 #include "agent/sac.h"
+#include "bench/torch_script.h"
 
 namespace {
 
@@ -51,29 +51,6 @@ void Fill(std::mt19937_64& rng, TransitionBatch* b) {
     b->reward(i) = g(rng);
     b->done(i) = 0;
   }
-}
-
-// Runs the PyTorch side; its "name value" lines, or an empty map if it failed
-// (its other output is echoed).
-std::map<std::string, std::string> RunTorch(int threads, int updates_per_repeat, int encoder_hidden) {
-  std::map<std::string, std::string> out;
-  const std::string cmd = "LD_LIBRARY_PATH=/usr/lib/x86_64-linux-gnu/openblas-openmp /usr/bin/python3 " +
-                          std::string(M3PO_SAC_BENCH_TORCH) + " " + std::to_string(threads) + " " +
-                          std::to_string(kRepeats) + " " + std::to_string(updates_per_repeat) + " " +
-                          std::to_string(encoder_hidden) + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return out;
-  std::array<char, 512> line;
-  while (fgets(line.data(), line.size(), pipe)) {
-    char name[256], value[256];
-    if (std::sscanf(line.data(), "%255s %255s", name, value) == 2 && (!std::strcmp(name, "torch_version") ||
-                                                                      !std::strcmp(name, "sac_update_ms")))
-      out[name] = value;
-    else
-      std::printf("  torch: %s", line.data());
-  }
-  if (pclose(pipe) != 0) out.clear();
-  return out;
 }
 
 }  // namespace
@@ -152,7 +129,9 @@ int main(int argc, char** argv) {
   std::printf("  BehaviourCloning step  %8.3f ms wall, %8.3f ms CPU\n", 1e3 * Since(t) / 50,
               1e3 * (CpuSeconds() - cpu) / 50);
 
-  const auto torch = RunTorch(threads, per_repeat, encoder_hidden);
+  const auto torch =
+      m3po::bench::RunTorchScript(M3PO_SAC_BENCH_TORCH, {std::to_string(threads), std::to_string(kRepeats),
+                                                         std::to_string(per_repeat), std::to_string(encoder_hidden)});
   if (torch.count("sac_update_ms") == 0 || torch.count("torch_version") == 0) {
     std::printf("SAC update: eigen %.3f ms, torch unavailable\n", 1e3 * median_update_s);
     return 0;
