@@ -3,13 +3,13 @@
 #include <cstdio>
 #include <fstream>
 #include <random>
-#include <sstream>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
 
 #include "agent/meta_model.h"
 #include "tests/agent/synthetic_system.h"
+#include "tests/support/read_file.h"
 
 namespace m3po::agent {
 namespace {
@@ -170,10 +170,7 @@ TEST(DynamicsEnsemble, WrongShapedOrCorruptedFilesFailClearly) {
   EXPECT_NE(err.find("horizon"), std::string::npos) << err;
   EXPECT_EQ(longer.EncodeState(), longer_state);  // left untouched
 
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  std::string bytes = s.str();
+  std::string bytes = m3po::testing::ReadFile(path);
   bytes[bytes.size() / 3] ^= 0x01;
   std::ofstream(path, std::ios::binary | std::ios::trunc).write(bytes.data(), bytes.size());
   err = LoadError(model, path);

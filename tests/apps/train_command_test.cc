@@ -2,9 +2,9 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
+#include "support/read_file.h"
 #include "support/run_command.h"
 
 namespace {
@@ -15,13 +15,6 @@ std::string Dir(const std::string& name) {
   const std::string d = ::testing::TempDir() + "/train_command_test_" + name;
   std::filesystem::remove_all(d);
   return d;
-}
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 const char* kTiny =
@@ -37,19 +30,19 @@ TEST(TrainCommandTest, TrainsWritesTheRunDirectoryAndResumes) {
   EXPECT_NE(r.out.find("seed 3"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(d + "/progress.csv"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("epoch 1/2"), std::string::npos);  // No status line: stdout is not a terminal.
-  const std::string csv = Slurp(d + "/progress.csv");
+  const std::string csv = m3po::testing::ReadFile(d + "/progress.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3);
-  EXPECT_NE(Slurp(d + "/config.ini").find("seed = 3"), std::string::npos);
+  EXPECT_NE(m3po::testing::ReadFile(d + "/config.ini").find("seed = 3"), std::string::npos);
   // The finished run resumes to nothing more and keeps its log.
   const auto again = RunM3po("train --resume " + d);
   EXPECT_EQ(again.exit_code, 0) << again.err;
-  EXPECT_EQ(Slurp(d + "/progress.csv"), csv);
+  EXPECT_EQ(m3po::testing::ReadFile(d + "/progress.csv"), csv);
   // A config file is read, and flags override it.
   const std::string d2 = Dir("config");
   std::ofstream(d + "/over.ini") << "seed = 9\nepochs = 1\n";
   const auto c = RunM3po(std::string("train --algo pearl ") + kTiny + " --config " + d + "/over.ini --out " + d2);
   ASSERT_EQ(c.exit_code, 0) << c.err;
-  const std::string ini = Slurp(d2 + "/config.ini");
+  const std::string ini = m3po::testing::ReadFile(d2 + "/config.ini");
   EXPECT_NE(ini.find("seed = 9"), std::string::npos);     // From the file.
   EXPECT_NE(ini.find("\nepochs = 2\n"), std::string::npos);  // The flag wins over the file's 1.
 }

@@ -3,11 +3,8 @@
 #include <sys/wait.h>
 
 #include <cstdlib>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
 namespace m3po::testing {
@@ -18,13 +15,6 @@ long BigEndian32(const unsigned char* p) {
   return (static_cast<long>(p[0]) << 24) | (p[1] << 16) | (p[2] << 8) | p[3];
 }
 }  // namespace
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 PngInfo ReadPngHeader(const std::string& path) {
   const std::string bytes = ReadFile(path);

@@ -3,6 +3,8 @@
 
 #include <string>
 
+#include "support/read_file.h"  // ReadFile: the whole file
+
 namespace m3po::testing {
 
 struct PngInfo {
@@ -18,8 +20,6 @@ PngInfo ReadPngHeader(const std::string& path);
 // reason.
 std::string SvgProblem(const std::string& path);
 
-// The whole file; "" when missing.
-std::string ReadFile(const std::string& path);
 
 // A fresh empty folder under /tmp, removed with its contents by the destructor.
 class TempDir {

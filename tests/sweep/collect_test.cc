@@ -194,7 +194,7 @@ TEST(CollectTest, WritesTheSummaryWithNanForUnmeasuredMetrics) {
   Ran r(testing::SmallSweep("0 1", 3) + "[collect]\nmetrics = return eps_m k\n");
   // m3po seed 1 stopped after its second epoch.
   const std::string cut = r.runs[1].dir + "/progress.csv";
-  std::string text = testing::ReadText(cut);
+  std::string text = m3po::testing::ReadFile(cut);
   text.erase(text.rfind('\n', text.size() - 2) + 1);
   testing::WriteText(cut, text);
   const CollectReport rep = Collect(r.sweep, r.runs, TableOnly(r.dir / "c"));

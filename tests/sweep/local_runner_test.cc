@@ -100,7 +100,7 @@ TEST(LocalRunnerTest, TrainerErrorsAreFailures) {
   std::ostringstream log;
   const LocalReport r = RunLocal(f.sweep, f.runs, s, log);
   EXPECT_EQ(r.failed, 2);
-  EXPECT_EQ(testing::ReadText(f.runs[0].dir + "/sweep-failed").rfind("exit 1", 0), 0u);
+  EXPECT_EQ(m3po::testing::ReadFile(f.runs[0].dir + "/sweep-failed").rfind("exit 1", 0), 0u);
   EXPECT_EQ(InspectRun(f.runs[0], 2).state, RunState::kNotStarted);
 }
 

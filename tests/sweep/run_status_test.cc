@@ -115,7 +115,7 @@ TEST(RunStatusTest, AtomicWriteReplacesAndLeavesNoTemporary) {
   TempDir dir;
   WriteFileAtomically(dir / "f", "one");
   WriteFileAtomically(dir / "f", "two");
-  EXPECT_EQ(testing::ReadText(dir / "f"), "two");
+  EXPECT_EQ(m3po::testing::ReadFile(dir / "f"), "two");
   int files = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir.path())) files += e.is_regular_file();
   EXPECT_EQ(files, 1);

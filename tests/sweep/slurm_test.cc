@@ -46,7 +46,7 @@ TEST(SlurmTest, ScriptHasResourcesRunsAndTaskLine) {
 
   const std::string path = WriteSlurmScript(s, text);
   EXPECT_EQ(path, dir / "runs/small.sbatch");
-  EXPECT_EQ(testing::ReadText(path), text);
+  EXPECT_EQ(m3po::testing::ReadFile(path), text);
   EXPECT_TRUE(std::filesystem::is_directory(dir / "runs/slurm"));
   struct stat st;
   ASSERT_EQ(::stat(path.c_str(), &st), 0);

@@ -109,13 +109,13 @@ TEST(SweepCliTest, SlurmDryRunWritesTheScriptForUnfinishedRuns) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(Has(r.out, "dry run: not submitted")) << r.out;
   // --root moved the output: run 0 is not finished there, so all four are submitted.
-  const std::string script = testing::ReadText(dir / "elsewhere/small.sbatch");
+  const std::string script = m3po::testing::ReadFile(dir / "elsewhere/small.sbatch");
   EXPECT_TRUE(Has(script, "#SBATCH --array=0-3\n")) << script;
   EXPECT_TRUE(Has(script, "#SBATCH --mem=1G\n"));
   EXPECT_TRUE(Has(script, "--root " + dir / "elsewhere" + " --trainer " + FAKE_TRAINER)) << script;
   const auto r2 = RunM3po("sweep run " + dir / "s.ini" + " --backend slurm --dry-run" + Fake());
   ASSERT_EQ(r2.exit_code, 0) << r2.err;
-  EXPECT_TRUE(Has(testing::ReadText(dir / "runs/small.sbatch"), "#SBATCH --array=1-3\n"));
+  EXPECT_TRUE(Has(m3po::testing::ReadFile(dir / "runs/small.sbatch"), "#SBATCH --array=1-3\n"));
   const auto r3 = RunM3po("sweep run " + dir / "s.ini" + " --backend slurm --sbatch /nonexistent/sbatch" + Fake());
   EXPECT_EQ(r3.exit_code, 1);
   EXPECT_TRUE(Has(r3.err, "/nonexistent/sbatch")) << r3.err;
@@ -139,13 +139,13 @@ TEST(SweepCliTest, StoppedSweepResumes) {
   while (!std::filesystem::exists(first) && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  ASSERT_TRUE(std::filesystem::exists(first)) << testing::ReadText(dir / "out.txt");
+  ASSERT_TRUE(std::filesystem::exists(first)) << m3po::testing::ReadFile(dir / "out.txt");
   ::kill(pid, SIGTERM);
   int status = 0;
   ASSERT_EQ(::waitpid(pid, &status, 0), pid);
   ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 130) << testing::ReadText(dir / "out.txt");
-  EXPECT_TRUE(Has(testing::ReadText(dir / "out.txt"), "stopping 2 running trainer(s)"));
+  EXPECT_EQ(WEXITSTATUS(status), 130) << m3po::testing::ReadFile(dir / "out.txt");
+  EXPECT_TRUE(Has(m3po::testing::ReadFile(dir / "out.txt"), "stopping 2 running trainer(s)"));
   auto plan = RunM3po("sweep plan " + dir / "s.ini");
   EXPECT_TRUE(Has(plan.out, "interrupted")) << plan.out;
   EXPECT_TRUE(Has(plan.out, "killed by signal 15")) << plan.out;

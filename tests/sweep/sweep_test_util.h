@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "tests/support/read_file.h"  // m3po::testing::ReadFile
+
 namespace m3po::sweep::testing {
 
 // A fresh folder under /tmp, removed with its contents on destruction.
@@ -21,7 +23,6 @@ class TempDir {
 };
 
 void WriteText(const std::string& path, const std::string& text);
-std::string ReadText(const std::string& path);
 // Lines of path that contain needle.
 int CountLines(const std::string& path, const std::string& needle);
 

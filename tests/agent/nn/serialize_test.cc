@@ -3,24 +3,17 @@
 #include <cstdio>
 #include <fstream>
 #include <random>
-#include <sstream>
 
 #include <gtest/gtest.h>
 
 #include "agent/nn/mlp.h"
+#include "tests/support/read_file.h"
 
 namespace m3po::agent::nn {
 namespace {
 
 std::string TempPath(const std::string& name) {
   return ::testing::TempDir() + "/m3po_nn_" + name + "_" + std::to_string(::getpid());
-}
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 void WriteFile(const std::string& path, const std::string& bytes) {
@@ -54,7 +47,7 @@ TEST(Serialize, TruncatedCorruptedAndForeignFilesAreRefused) {
   const auto p = net.Parameters();
   const std::string path = TempPath("bad");
   SaveParameters(p, path);
-  const std::string good = ReadFile(path);
+  const std::string good = m3po::testing::ReadFile(path);
   const Matrix<float> before = *p[0].value;
 
   for (size_t cut : {good.size() - 1, good.size() - 9, good.size() / 2, size_t(20)}) {
