@@ -108,11 +108,12 @@ int BranchStore::FillWindow(BranchStep s, HistoryWindows& out, int row) const {
   if (out.layout != env_.layout()) throw std::invalid_argument("BranchStore::FillWindow: windows have another layout");
   const Record& r = records_[Slot(s)];
   const int h = env_.layout().horizon;
-  out.steps.row(row).setZero();
-  out.mask.row(row).setZero();
-  const int fict = std::min(r.depth, h);  // Fictitious slots: steps depth-fict .. depth-1.
-  for (int i = 0; i < fict; ++i) FillSlot(s - fict + i, out, row, h - fict + i);
+  const int fict = std::min(r.depth, h);      // Fictitious slots: steps depth-fict .. depth-1.
   const int real = std::min(r.t0, h - fict);  // Real slots: t0-real .. t0-1.
+  // Only the padding is cleared: every other slot is written below.
+  out.steps.row(row).head((h - fict - real) * env_.layout().step_dim()).setZero();
+  out.mask.row(row).head(h - fict - real).setZero();
+  for (int i = 0; i < fict; ++i) FillSlot(s - fict + i, out, row, h - fict + i);
   for (int i = 0; i < real; ++i) env_.FillSlot(r.episode, r.t0 - real + i, out, row, h - fict - real + i);
   out.length(row) = fict + real;
   return fict + real;

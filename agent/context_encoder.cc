@@ -51,7 +51,7 @@ void ContextEncoderT<T>::Forward(const HistoryWindowsT<T>& w) {
 template <typename T>
 void ContextEncoderT<T>::Backward(const nn::MatrixRef<T>& dmean, const nn::MatrixRef<T>& dlog_std) {
   const nn::Matrix<T>& draw = head_.Backward(dmean, dlog_std);
-  gru_.Backward(out_.Backward(draw));
+  gru_.BackwardParamsOnly(out_.Backward(draw));
 }
 
 template <typename T>
@@ -78,9 +78,10 @@ void ContextEncoderT<T>::Infer(const HistoryWindowsT<T>& w, ContextEncoderWorksp
   for (int s = first; s < layout_.horizon; ++s) {
     ws->h_next = ws->h;
     gru_.Step(w.Slot(s), &ws->h_next, &ws->gates);
-    // Masked update, as in Gru::Forward: padded slots keep h.
-    for (Eigen::Index i = 0; i < n; ++i)
-      if (w.mask(i, s) != T(0)) ws->h.row(i) = ws->h_next.row(i);
+    // Masked update, as in Gru::Forward: padded slots keep h (column by
+    // column: a row copy would stride through the column-major state).
+    const auto real = (w.mask.col(s).array() != T(0));
+    for (int j = 0; j < hd; ++j) ws->h.col(j) = real.select(ws->h_next.col(j), ws->h.col(j));
   }
   ws->raw.resize(n, 2 * settings_.latent_dim);
   ws->raw.noalias() = ws->h * out_.weight();

@@ -75,7 +75,7 @@ T DynamicsMember<T>::Loss(const nn::MatrixRef<T>& target, T bound_penalty, bool 
     return nll;
   }
   const auto& dff = mlp_.Backward(draw);
-  gru_[0].Backward(dff.leftCols(shape_.gru_hidden));
+  gru_[0].BackwardParamsOnly(dff.leftCols(shape_.gru_hidden));
   return nll;
 }
 

@@ -97,8 +97,9 @@ int EpisodeStore::FillWindow(int e, int t, HistoryWindows& out, int row) const {
   }
   const int h = layout_.horizon;
   const int real = std::min(t, h);
-  out.steps.row(row).setZero();
-  out.mask.row(row).setZero();
+  // Only the padding is cleared: every other slot is written below.
+  out.steps.row(row).head((h - real) * layout_.step_dim()).setZero();
+  out.mask.row(row).head(h - real).setZero();
   for (int i = 0; i < real; ++i) FillSlot(e, t - real + i, out, row, h - real + i);
   out.length(row) = real;
   return real;

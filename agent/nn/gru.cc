@@ -91,13 +91,24 @@ const Matrix<T>& Gru<T>::Forward(const MatrixRef<T>& x, int steps, const Eigen::
 
 template <typename T>
 const Matrix<T>& Gru<T>::Backward(const MatrixRef<T>& d_final) {
+  BackwardThroughTime(d_final, true);
+  return dx_;
+}
+
+template <typename T>
+void Gru<T>::BackwardParamsOnly(const MatrixRef<T>& d_final) {
+  BackwardThroughTime(d_final, false);
+}
+
+template <typename T>
+void Gru<T>::BackwardThroughTime(const MatrixRef<T>& d_final, bool input_grad) {
   const int in = input(), hd = hidden();
   const Eigen::Index n = x_.rows();
   if (steps_ == 0) throw std::logic_error("Gru::Backward called before Forward");
   if (d_final.rows() != n || d_final.cols() != hd)
     throw std::invalid_argument("Gru::Backward: d_final shape differs from the last Forward output");
   dh_ = d_final;
-  dx_.resize(n, static_cast<Eigen::Index>(steps_) * in);
+  if (input_grad) dx_.resize(n, static_cast<Eigen::Index>(steps_) * in);
   dgi_.resize(n, 3 * hd);
   dgh_.resize(n, 3 * hd);
   for (int t = steps_ - 1; t >= 0; --t) {
@@ -127,10 +138,9 @@ const Matrix<T>& Gru<T>::Backward(const MatrixRef<T>& d_final) {
     dbi_.noalias() += dgi_.colwise().sum();
     dwh_.noalias() += h_prev_.middleCols(t * hd, hd).transpose() * dgh_;
     dbh_.noalias() += dgh_.colwise().sum();
-    dx_.middleCols(t * in, in).noalias() = dgi_ * wi_.transpose();
+    if (input_grad) dx_.middleCols(t * in, in).noalias() = dgi_ * wi_.transpose();
     dh_.noalias() += dgh_ * wh_.transpose();
   }
-  return dx_;
 }
 
 template <typename T>

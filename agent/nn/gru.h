@@ -37,6 +37,9 @@ class Gru {
   // d_final: (n x hidden), gradient w.r.t. the returned final state.
   // Accumulates parameter gradients (BPTT); returns dx (n x steps * input).
   const Matrix<T>& Backward(const MatrixRef<T>& d_final);
+  // As Backward without dx (x is data, as in the context encoder and the
+  // meta-model): saves one (n x 3H x input) product per step.
+  void BackwardParamsOnly(const MatrixRef<T>& d_final);
 
   // One inference step without caches: h <- GRU(h, x) for every row
   // (n x hidden, updated in place). gates is a caller-owned workspace.
@@ -50,6 +53,8 @@ class Gru {
   int hidden() const { return static_cast<int>(wh_.rows()); }
 
  private:
+  void BackwardThroughTime(const MatrixRef<T>& d_final, bool input_grad);
+
   Matrix<T> wi_, wh_, bi_, bh_, dwi_, dwh_, dbi_, dbh_;
   // Caches of the last Forward, per step t in column blocks of width H
   // (h_prev: state entering step t; r, z, n: gates; hn: h W_hn + b_hn).
