@@ -80,24 +80,22 @@ typename MetaPolicyT<T>::Workspace MetaPolicyT<T>::MakeWorkspace() const {
 }
 
 template <typename T>
-void MetaPolicyT<T>::InferGaussian(const HistoryWindowsT<T>& windows, const MatrixRef& obs, std::mt19937_64* rng,
-                                   Workspace* ws) {
+void MetaPolicyT<T>::InferGaussian(const HistoryWindowsT<T>& windows, const MatrixRef& obs, const Matrix* eps_z,
+                                   Workspace* ws) const {
   const Eigen::Index n = windows.rows();
   const int od = layout_.obs_dim, ld = latent_dim();
   if (obs.rows() != n || obs.cols() != od)
     throw std::invalid_argument("MetaPolicy: obs must be (rows of windows) x obs_dim = " + std::to_string(n) + " x " +
                                 std::to_string(od));
+  if (eps_z != nullptr && (eps_z->rows() != n || eps_z->cols() != ld))
+    throw std::invalid_argument("MetaPolicy: eps_z must be (rows of windows) x latent = " + std::to_string(n) + " x " +
+                                std::to_string(ld));
   encoder_.Infer(windows, &ws->encoder);
-  if (ws->x.rows() != n) {
-    ws->x.resize(n, od + ld);
-    ws->eps_z.resize(n, ld);
-    ws->eps_u.resize(n, layout_.act_dim);
-  }
+  ws->x.resize(n, od + ld);
   ws->x.leftCols(od) = obs;
-  if (rng != nullptr) {
-    FillStandardNormal(*rng, &ws->eps_z);
+  if (eps_z != nullptr) {
     ws->x.rightCols(ld).array() =
-        ws->encoder.head.mean().array() + ws->encoder.head.log_std().array().exp() * ws->eps_z.array();
+        ws->encoder.head.mean().array() + ws->encoder.head.log_std().array().exp() * eps_z->array();
   } else {
     ws->x.rightCols(ld) = ws->encoder.head.mean();
   }
@@ -108,11 +106,17 @@ template <typename T>
 void MetaPolicyT<T>::Act(const HistoryWindowsT<T>& windows, const MatrixRef& obs, bool deterministic,
                          std::mt19937_64& rng, Matrix* actions) {
   Workspace* ws = windows.rows() == 1 ? &single_ : &batch_;
-  InferGaussian(windows, obs, deterministic ? nullptr : &rng, ws);
-  if (deterministic)
+  const Eigen::Index n = windows.rows();
+  ws->eps_u.resize(n, layout_.act_dim);
+  if (deterministic) {
+    InferGaussian(windows, obs, nullptr, ws);
     ws->eps_u.setZero();
-  else
+  } else {
+    ws->eps_z.resize(n, latent_dim());
+    FillStandardNormal(rng, &ws->eps_z);
+    InferGaussian(windows, obs, &ws->eps_z, ws);
     FillStandardNormal(rng, &ws->eps_u);
+  }
   SquashedGaussianSample<T>(ws->head.mean(), ws->head.log_std(), ws->eps_u, &ws->y, &ws->log_prob);
   ToAction(ws->y, actions);
 }

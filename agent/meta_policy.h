@@ -64,6 +64,21 @@ class MetaPolicyT {
   // mixture over z is replaced by its mode; docs/agent.md).
   void GaussianParams(const HistoryWindowsT<T>& windows, const MatrixRef& obs, Matrix* mean, Matrix* log_std);
 
+  // Inference without caches, for n rows: the posterior, z = mean +
+  // exp(log_std) * eps_z (or the posterior mean when eps_z is null) in
+  // ws->x.rightCols(latent), and the policy's pre-tanh Gaussian in ws->head.
+  // Const and touching only ws, so it may run beside the training path on
+  // another thread (SAC's target for o_{t+1}).
+  struct Workspace {
+    ContextEncoderWorkspace<T> encoder;
+    Matrix x, eps_z, eps_u, y, log_prob;
+    nn::MlpWorkspace<T> actor;  // MLP activations.
+    nn::GaussianHead<T> head{nn::GaussianHeadSettings{}};
+  };
+  Workspace MakeWorkspace() const;
+  void InferGaussian(const HistoryWindowsT<T>& windows, const MatrixRef& obs, const Matrix* eps_z,
+                     Workspace* ws) const;
+
   // Scaling between bounds and (-1, 1): a = center + half_range * y.
   void ToAction(const MatrixRef& y, Matrix* actions) const;
   void ToUnit(const MatrixRef& actions, Matrix* y) const;
@@ -89,16 +104,6 @@ class MetaPolicyT {
   int latent_dim() const { return settings_.encoder.latent_dim; }
 
  private:
-  struct Workspace {
-    ContextEncoderWorkspace<T> encoder;
-    Matrix x, eps_z, eps_u, y, log_prob;
-    nn::MlpWorkspace<T> actor;  // MLP activations.
-    nn::GaussianHead<T> head{nn::GaussianHeadSettings{}};
-  };
-  Workspace MakeWorkspace() const;
-  // Posterior, z and policy Gaussian for n rows without caches (into ws);
-  // z is sampled from the posterior with *rng, or is its mean when rng is null.
-  void InferGaussian(const HistoryWindowsT<T>& windows, const MatrixRef& obs, std::mt19937_64* rng, Workspace* ws);
   nn::GaussianHeadSettings HeadSettings() const;
 
   WindowLayout layout_;

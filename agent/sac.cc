@@ -7,9 +7,12 @@
 #include <iterator>
 #include <stdexcept>
 
+#include <omp.h>
+
 #include "agent/context_encoder.h"
 #include "agent/nn/parameters.h"
 #include "agent/nn/serialize.h"
+#include "agent/run_pair.h"
 #include "agent/squashed_gaussian.h"
 
 namespace m3po::agent {
@@ -39,6 +42,7 @@ void SacSettings::Validate() const {
   if (std::isinf(target_entropy))
     throw std::invalid_argument("SacSettings.target_entropy must be finite (or NaN for -|A|)");
   if (batch_size < 1) throw std::invalid_argument("SacSettings.batch_size must be >= 1, got " + std::to_string(batch_size));
+  if (threads < 0) throw std::invalid_argument("SacSettings.threads must be >= 0, got " + std::to_string(threads));
 }
 
 namespace {
@@ -108,7 +112,9 @@ SacT<T>::SacT(const WindowLayout& layout, const Eigen::VectorXd& action_low, con
       critic_opt_(critic_params_, AdamWith(settings.critic_lr)),
       actor_opt_(actor_params_, AdamWith(settings.actor_lr)),
       encoder_opt_(encoder_params_, AdamWith(settings.encoder_lr)),
-      alpha_opt_(alpha_params_, AdamWith(settings.alpha_lr)) {
+      alpha_opt_(alpha_params_, AdamWith(settings.alpha_lr)),
+      threads_(settings.threads > 0 ? settings.threads : omp_get_num_procs()),
+      next_ws_(policy_.MakeWorkspace()) {
   nn::CopyParameters(critic_params_, target_params_);
   Resize(settings_.batch_size);
 }
@@ -125,25 +131,28 @@ void SacT<T>::Resize(int n) {
   const int od = layout_.obs_dim, ad = layout_.act_dim, ld = policy_.latent_dim();
   next_window_.Resize(layout_, n);
   a_unit_.resize(n, ad);
-  z_next_.resize(n, ld);
   eps_z_next_.resize(n, ld);
-  x_next_.resize(n, od + ld);
   eps_u_next_.resize(n, ad);
+  q_next_in_.resize(n, od + ad + ld);
+  q_pi_in_.resize(n, od + ad + ld);
   q_in_.resize(n, od + ad + ld);
   target_.resize(n, 1);
   z_.resize(n, ld);
   eps_z_.resize(n, ld);
   x_.resize(n, od + ld);
   eps_u_.resize(n, ad);
-  q1_pi_.resize(n, 1);
-  q2_pi_.resize(n, 1);
-  dq1_.resize(n, 1);
-  dq2_.resize(n, 1);
   dy_.resize(n, ad);
   dlogp_.resize(n, 1);
-  q1_value_.resize(n, 1);
-  q2_value_.resize(n, 1);
   dz_.resize(n, ld);
+  for (CriticWork& w : critic_work_) {
+    w.next_q.resize(n, 1);
+    w.pi_q.resize(n, 1);
+    w.dpi_q.resize(n, 1);
+    w.dy.resize(n, ad);
+    w.value.resize(n, 1);
+    w.dvalue.resize(n, 1);
+    w.dz.resize(n, ld);
+  }
 }
 
 template <typename T>
@@ -152,6 +161,26 @@ void SacT<T>::ZeroAllGrads() {
   nn::ZeroGrads(actor_params_);
   nn::ZeroGrads(encoder_params_);
   log_alpha_grad_.setZero();
+}
+
+template <typename T>
+void SacT<T>::CriticForwards(int i) {
+  CriticWork& w = critic_work_[i];
+  w.next_q = CriticTarget(i).Infer(q_next_in_, &w.target_ws);
+  w.pi_q = Critic(i).Forward(q_pi_in_);
+}
+
+template <typename T>
+void SacT<T>::CriticBackwards(int i) {
+  const int od = layout_.obs_dim, ad = layout_.act_dim, ld = policy_.latent_dim();
+  CriticWork& w = critic_work_[i];
+  nn::Mlp<T>& q = Critic(i);
+  // The actor's gradient first: it needs the caches of Q_i(o, a~, z).
+  w.dy = q.BackwardInput(w.dpi_q).middleCols(od, ad);
+  w.value = q.Forward(q_in_);
+  const T inv_n = T(1) / static_cast<T>(w.value.rows());
+  w.dvalue = (T(2) * inv_n) * (w.value - target_);
+  w.dz = q.Backward(w.dvalue).rightCols(ld);
 }
 
 template <typename T>
@@ -166,82 +195,86 @@ SacStats SacT<T>::Compute(const TransitionBatchT<T>& batch, std::mt19937_64& rng
   const T alpha = std::exp(log_alpha_(0, 0));
   const T gamma = static_cast<T>(settings_.discount);
   ContextEncoderT<T>& enc = policy_.encoder();
+  CriticWork& w1 = critic_work_[0];
+  CriticWork& w2 = critic_work_[1];
   SacStats st;
   st.alpha = static_cast<double>(alpha);
   ZeroAllGrads();
-
-  // 1. Target y (no gradients): z' from the window of o_{t+1}, a' ~ pi(o', z').
-  AdvanceWindows(batch.window, batch.obs, batch.action, batch.reward, &next_window_);
-  enc.Forward(next_window_);
+  // Every draw before the passes, so that running them in pairs does not
+  // change the stream.
   FillStandardNormal(rng, &eps_z_next_);
-  z_next_.array() = enc.mean().array() + enc.log_std().array().exp() * eps_z_next_.array();
-  x_next_.leftCols(od) = batch.next_obs;
-  x_next_.rightCols(ld) = z_next_;
-  policy_.ActorForward(x_next_);
   FillStandardNormal(rng, &eps_u_next_);
-  SquashedGaussianSample<T>(policy_.actor_mean(), policy_.actor_log_std(), eps_u_next_, &y_next_, &logp_next_);
-  q_in_.leftCols(od) = batch.next_obs;
-  q_in_.middleCols(od, ad) = y_next_;
-  q_in_.rightCols(ld) = z_next_;
-  const Matrix& q1t = q1_target_.Forward(q_in_);
-  const Matrix& q2t = q2_target_.Forward(q_in_);
-  target_.array() = batch.reward.array() + gamma * (T(1) - batch.done.array()) *
-                                               (q1t.array().min(q2t.array()) - alpha * logp_next_.array());
-  st.target_mean = static_cast<double>(target_.mean());
-
-  // 2. z ~ p(z | window) with the encoder's caches kept for step 5.
-  enc.Forward(batch.window);
   FillStandardNormal(rng, &eps_z_);
-  z_.array() = enc.mean().array() + enc.log_std().array().exp() * eps_z_.array();
-
-  // 3. Actor and temperature (z detached; Q held fixed: only its input
-  //    gradient is computed).
-  x_.leftCols(od) = batch.obs;
-  x_.rightCols(ld) = z_;
-  policy_.ActorForward(x_);
   FillStandardNormal(rng, &eps_u_);
-  SquashedGaussianSample<T>(policy_.actor_mean(), policy_.actor_log_std(), eps_u_, &y_pi_, &logp_pi_);
-  q_in_.leftCols(od) = batch.obs;
-  q_in_.middleCols(od, ad) = y_pi_;
-  q_in_.rightCols(ld) = z_;
-  q1_pi_ = q1_.Forward(q_in_);
-  q2_pi_ = q2_.Forward(q_in_);
+
+  // 1. Side by side: (a) z ~ p(z | window), keeping the encoder's caches for
+  //    step 4, and a~ ~ pi(o, z); (b) the target's z' and a' ~ pi(o', z') on
+  //    the window of o_{t+1}, cache-free (no gradient flows there).
+  RunPair(
+      threads_,
+      [&] {
+        enc.Forward(batch.window);
+        z_.array() = enc.mean().array() + enc.log_std().array().exp() * eps_z_.array();
+        x_.leftCols(od) = batch.obs;
+        x_.rightCols(ld) = z_;
+        policy_.ActorForward(x_);
+        SquashedGaussianSample<T>(policy_.actor_mean(), policy_.actor_log_std(), eps_u_, &y_pi_, &logp_pi_);
+        policy_.ToUnit(batch.action, &a_unit_);
+        q_pi_in_.leftCols(od) = batch.obs;
+        q_pi_in_.middleCols(od, ad) = y_pi_;
+        q_pi_in_.rightCols(ld) = z_;
+        q_in_.leftCols(od) = batch.obs;
+        q_in_.middleCols(od, ad) = a_unit_;
+        q_in_.rightCols(ld) = z_;
+      },
+      [&] {
+        AdvanceWindows(batch.window, batch.obs, batch.action, batch.reward, &next_window_);
+        policy_.InferGaussian(next_window_, batch.next_obs, &eps_z_next_, &next_ws_);
+        SquashedGaussianSample<T>(next_ws_.head.mean(), next_ws_.head.log_std(), eps_u_next_, &y_next_,
+                                  &logp_next_);
+        q_next_in_.leftCols(od) = batch.next_obs;
+        q_next_in_.middleCols(od, ad) = y_next_;
+        q_next_in_.rightCols(ld) = next_ws_.x.rightCols(ld);
+      });
+
+  // 2. One critic per thread: Qtarg_i(o', a', z') and Q_i(o, a~, z).
+  RunPair(threads_, [&] { CriticForwards(0); }, [&] { CriticForwards(1); });
+  target_.array() = batch.reward.array() + gamma * (T(1) - batch.done.array()) *
+                                               (w1.next_q.array().min(w2.next_q.array()) - alpha * logp_next_.array());
+  st.target_mean = static_cast<double>(target_.mean());
   const T logp_mean = logp_pi_.mean();
-  st.actor_loss = static_cast<double>(alpha * logp_mean - q1_pi_.array().min(q2_pi_.array()).mean());
+  st.actor_loss = static_cast<double>(alpha * logp_mean - w1.pi_q.array().min(w2.pi_q.array()).mean());
   st.entropy = -static_cast<double>(logp_mean);
   // The gradient of min(Q1, Q2) goes to the smaller one (Q1 on ties).
-  dq1_.array() = (q1_pi_.array() <= q2_pi_.array()).template cast<T>() * (-inv_n);
-  dq2_.array() = (q1_pi_.array() > q2_pi_.array()).template cast<T>() * (-inv_n);
-  dy_ = q1_.BackwardInput(dq1_).middleCols(od, ad);
-  dy_ += q2_.BackwardInput(dq2_).middleCols(od, ad);
-  dlogp_.setConstant(alpha * inv_n);
-  SquashedGaussianBackward<T>(policy_.actor_log_std(), eps_u_, y_pi_, dy_, dlogp_, &dmean_, &dlog_std_);
-  policy_.ActorBackward(dmean_, dlog_std_, nullptr);
+  w1.dpi_q.array() = (w1.pi_q.array() <= w2.pi_q.array()).template cast<T>() * (-inv_n);
+  w2.dpi_q.array() = (w1.pi_q.array() > w2.pi_q.array()).template cast<T>() * (-inv_n);
   const T alpha_err = logp_mean + static_cast<T>(target_entropy_);
   st.alpha_loss = -static_cast<double>(log_alpha_(0, 0) * alpha_err);
   if (settings_.learn_alpha) log_alpha_grad_(0, 0) = -alpha_err;
 
-  // 4. Critics on the batch's actions, with gradients into z.
-  policy_.ToUnit(batch.action, &a_unit_);
-  q_in_.middleCols(od, ad) = a_unit_;
-  q1_value_ = q1_.Forward(q_in_);
-  q2_value_ = q2_.Forward(q_in_);
-  st.q1_mean = static_cast<double>(q1_value_.mean());
-  st.q2_mean = static_cast<double>(q2_value_.mean());
-  st.critic_loss = static_cast<double>(((q1_value_ - target_).squaredNorm() + (q2_value_ - target_).squaredNorm()) *
-                                       inv_n);
-  dq1_ = (T(2) * inv_n) * (q1_value_ - target_);
-  dq2_ = (T(2) * inv_n) * (q2_value_ - target_);
-  dz_ = q1_.Backward(dq1_).rightCols(ld);
-  dz_ += q2_.Backward(dq2_).rightCols(ld);
-
-  // 5. Encoder: critic gradient through z = mu + e^s eps, plus the weighted KL.
+  // 3. One critic per thread: the actor's dQ_i/da~ (z detached, Q_i held
+  //    fixed: input gradient only), then the critic loss on the batch's
+  //    actions with its gradient into Q_i and into z.
+  RunPair(threads_, [&] { CriticBackwards(0); }, [&] { CriticBackwards(1); });
+  st.q1_mean = static_cast<double>(w1.value.mean());
+  st.q2_mean = static_cast<double>(w2.value.mean());
+  st.critic_loss =
+      static_cast<double>(((w1.value - target_).squaredNorm() + (w2.value - target_).squaredNorm()) * inv_n);
+  dy_ = w1.dy + w2.dy;
+  dlogp_.setConstant(alpha * inv_n);
+  SquashedGaussianBackward<T>(policy_.actor_log_std(), eps_u_, y_pi_, dy_, dlogp_, &dmean_, &dlog_std_);
+  // The encoder's gradient: the critics' through z = mu + e^s eps, plus the weighted KL.
+  dz_ = w1.dz + w2.dz;
   dmu_z_ = dz_;
   ds_z_.resize(n, ld);
   ds_z_.array() = dz_.array() * (z_.array() - enc.mean().array());
   st.kl = static_cast<double>(KlToStandardNormal<T>(enc.mean(), enc.log_std(), static_cast<T>(settings_.kl_weight),
                                                     &dmu_z_, &ds_z_));
-  enc.Backward(dmu_z_, ds_z_);
+
+  // 4. The actor's and the encoder's backward passes, side by side.
+  RunPair(
+      threads_, [&] { policy_.ActorBackward(dmean_, dlog_std_, nullptr); },
+      [&] { enc.Backward(dmu_z_, ds_z_); });
 
   st.critic_grad_norm = nn::GlobalGradNorm(critic_params_);
   st.actor_grad_norm = nn::GlobalGradNorm(actor_params_);
@@ -264,11 +297,17 @@ SacStats SacT<T>::Update(const TransitionBatchT<T>& batch, std::mt19937_64& rng)
     ZeroAllGrads();
     return st;
   }
-  critic_opt_.Step();
-  encoder_opt_.Step();
-  actor_opt_.Step();
-  if (settings_.learn_alpha) alpha_opt_.Step();
-  nn::PolyakUpdate(critic_params_, target_params_, settings_.tau);
+  RunPair(
+      threads_,
+      [&] {
+        critic_opt_.Step();
+        nn::PolyakUpdate(critic_params_, target_params_, settings_.tau);
+      },
+      [&] {
+        encoder_opt_.Step();
+        actor_opt_.Step();
+        if (settings_.learn_alpha) alpha_opt_.Step();
+      });
   ++updates_;
   st.applied = true;
   st.parameters_finite = ParametersFinite();

@@ -16,6 +16,10 @@
 // DecodeState and the same rng state continues bit-identically (with the
 // same build and thread count).
 //
+// Threads (settings.threads): the passes that touch disjoint networks run in
+// pairs (agent/run_pair.h); every random draw is made before them, so one and
+// two threads give the same bits.
+//
 // Networks and losses (docs/agent.md, "Meta-policy"), per batch row with
 // z ~ p(z | window) (reparameterised) and z' ~ p(z | window of o_{t+1}):
 //   target  y  = r + gamma (1 - done) (min_i Qtarg_i(o', a', z') - alpha log pi(a' | o', z')),
@@ -70,6 +74,10 @@ struct SacSettings {
   bool learn_alpha = true;                  // automatic temperature; false keeps initial_alpha.
   double target_entropy = std::numeric_limits<double>::quiet_NaN();  // NaN means -|A|.
   int batch_size = 256;                     // rows per Update the trainer samples; buffers are sized for it.
+  // OpenMP threads of one Update, >= 0 (0: all cores). At most two are used:
+  // the two critics' passes, and the encoder's beside the actor's, run side
+  // by side. The result does not depend on it (bit-identical).
+  int threads = 0;
   void Validate() const;
 };
 
@@ -141,6 +149,21 @@ class SacT {
   const nn::ParamList<T>& alpha_parameters() const { return alpha_params_; }
 
  private:
+  // What one critic Q_i contributes to an update; the two run on their own threads.
+  struct CriticWork {
+    nn::MlpWorkspace<T> target_ws;
+    Matrix next_q;  // Qtarg_i(o', a', z').
+    Matrix pi_q;    // Q_i(o, a~, z), and dpi_q = dL_pi / dQ_i there.
+    Matrix dpi_q;
+    Matrix dy;      // dL_pi / da~ through Q_i.
+    Matrix value;   // Q_i(o, a, z), and dvalue = dL_Q / dQ_i there.
+    Matrix dvalue;
+    Matrix dz;      // dL_Q / dz through Q_i.
+  };
+  nn::Mlp<T>& Critic(int i) { return i == 0 ? q1_ : q2_; }
+  const nn::Mlp<T>& CriticTarget(int i) const { return i == 0 ? q1_target_ : q2_target_; }
+  void CriticForwards(int i);
+  void CriticBackwards(int i);
   void Resize(int n);
   SacStats Compute(const TransitionBatchT<T>& batch, std::mt19937_64& rng);
   void ZeroAllGrads();
@@ -156,13 +179,15 @@ class SacT {
   nn::ParamList<T> critic_params_, actor_params_, encoder_params_, target_params_, alpha_params_;
   nn::Adam<T> critic_opt_, actor_opt_, encoder_opt_, alpha_opt_;
   long updates_ = 0;
+  int threads_;  // settings_.threads resolved (0: the number of cores).
 
   // Work buffers, sized for the batch by Resize (set-up only).
   int n_ = -1;
   HistoryWindowsT<T> next_window_;
-  Matrix a_unit_, z_next_, x_next_, eps_z_next_, eps_u_next_, y_next_, logp_next_, q_in_, target_;
-  Matrix z_, eps_z_, x_, eps_u_, y_pi_, logp_pi_, q1_pi_, q2_pi_, dq1_, dq2_, dy_, dlogp_, dmean_, dlog_std_;
-  Matrix q1_value_, q2_value_, dz_, dmu_z_, ds_z_;
+  typename MetaPolicyT<T>::Workspace next_ws_;  // z' and pi(o', z') without caches.
+  CriticWork critic_work_[2];
+  Matrix a_unit_, eps_z_next_, eps_u_next_, y_next_, logp_next_, q_next_in_, q_pi_in_, q_in_, target_;
+  Matrix z_, eps_z_, x_, eps_u_, y_pi_, logp_pi_, dy_, dlogp_, dmean_, dlog_std_, dz_, dmu_z_, ds_z_;
 };
 
 using Sac = SacT<float>;

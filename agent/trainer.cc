@@ -37,6 +37,7 @@ SacSettings MakeSacSettings(const TrainerSettings& s) {
   o.kl_weight = s.kl_weight;
   if (s.target_entropy > -1e8) o.target_entropy = s.target_entropy;
   o.batch_size = s.batch_size;
+  o.threads = s.threads;
   return o;
 }
 
@@ -167,7 +168,8 @@ Trainer::Trainer(const TrainerSettings& settings, const std::string& out_dir, bo
       slope_window_(est_settings_.slope) {
   // Eigen's OpenMP GEMM threads cost more than they gain on these batch
   // sizes (SAC updates measured ~6x slower on 2 busy cores); the model's
-  // ensemble parallelises over members instead (settings.threads).
+  // ensemble parallelises over members and a SAC update over pairs of
+  // networks instead (settings.threads).
   Eigen::setNbThreads(1);
   est_settings_.Validate();
   if (settings_.algo == "pearl" && settings_.k_schedule != TrainerSettings().k_schedule) {

@@ -14,7 +14,7 @@ struct TrainerSettings {
   std::string algo = "m3po";            // m3po | m2po | pearl.
   std::string k_schedule = "fixed:1";   // KSchedule spec; Table 1 uses k = 1 for most envs.
   unsigned long seed = 0;               // The one base seed; every generator derives from it.
-  int threads = 0;                      // OpenMP threads of the model fit (0: all cores); results do not depend on it.
+  int threads = 0;                      // OpenMP threads of the model fit and the policy update (0: all cores); results do not depend on it.
 
   // Algorithm 2 loop (Table 1 / MBPO).
   int epochs = 100;                     // N.
@@ -79,7 +79,7 @@ void VisitSettings(TrainerSettings& s, Visitor&& v) {
   v("algo", s.algo, "m3po | m2po | pearl");
   v("k-schedule", s.k_schedule, "fixed:K | linear:x,y,a,b | m3po-h:a,b | bound[:theorem=3|7|depth,form=tight,kmax=N,every=E]");
   v("seed", s.seed, "base seed of every generator");
-  v("threads", s.threads, "OpenMP threads of the model fit, 0 = all cores (results do not depend on it)");
+  v("threads", s.threads, "OpenMP threads of the model fit and the policy update, 0 = all cores (results do not depend on it)");
   v("epochs", s.epochs, "N: training epochs");
   v("steps-per-epoch", s.steps_per_epoch, "E: environment steps per epoch");
   v("rollouts-per-step", s.rollouts_per_step, "M: branched meta-rollouts per environment step");

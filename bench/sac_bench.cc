@@ -4,9 +4,10 @@
 // behaviour-cloning step of pi_D. Then the same SAC update in PyTorch
 // (bench/sac_bench_torch.py, through /usr/bin/python3 with OpenBLAS-OpenMP)
 // and the ratio of the median wall times per update.
-// Usage: [SAC_BENCH_THREADS=1] sac_bench [encoder_hidden] [updates] [keep-heap]
-// (updates are timed as 5 repeats of updates / 5; Eigen and torch use
-// SAC_BENCH_THREADS threads, 1 by default as the trainer runs the policy).
+// Usage: [SAC_BENCH_THREADS=2] sac_bench [encoder_hidden] [updates] [keep-heap]
+// (updates are timed as 5 repeats of updates / 5; the Eigen update
+// (SacSettings.threads) and torch use SAC_BENCH_THREADS threads, 2 by default
+// as the trainer runs the policy on this 2-core machine).
 #include <algorithm>
 #include <chrono>
 #include <cstring>
@@ -62,11 +63,12 @@ int main(int argc, char** argv) {
   const bool keep_heap = argc > 3 && std::strcmp(argv[3], "keep-heap") == 0;
   if (keep_heap) m3po::agent::RetainFreedHeapMemory();
   const char* threads_env = std::getenv("SAC_BENCH_THREADS");
-  const int threads = threads_env ? std::max(1, std::atoi(threads_env)) : 1;
-  Eigen::setNbThreads(threads);
+  const int threads = threads_env ? std::max(1, std::atoi(threads_env)) : 2;
+  Eigen::setNbThreads(1);  // as the trainer: Eigen's own GEMM threads do not pay at these sizes.
   const WindowLayout layout{17, 6, 16};
   m3po::agent::SacSettings s;
   s.policy.encoder.hidden = encoder_hidden;
+  s.threads = threads;
   const Eigen::VectorXd lo = Eigen::VectorXd::Constant(6, -1.0), hi = Eigen::VectorXd::Constant(6, 1.0);
   m3po::agent::Sac sac(layout, lo, hi, s, 1);
   std::mt19937_64 rng(2);

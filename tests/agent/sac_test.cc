@@ -182,6 +182,29 @@ TEST(Sac, SaveAndLoadContinueBitIdentically) {
   EXPECT_EQ(d.EncodeState(), d_before);
 }
 
+// The passes that run side by side touch disjoint networks and every draw is
+// made before them, so the thread count cannot change a bit.
+TEST(Sac, OneAndTwoThreadsGiveTheSameBits) {
+  const WindowLayout l{3, 2, 4};
+  const Eigen::VectorXd lo = Eigen::VectorXd::Constant(2, -1.0), hi = Eigen::VectorXd::Constant(2, 1.0);
+  SacSettings one = Small(), two = Small();
+  one.threads = 1;
+  two.threads = 2;
+  Sac a(l, lo, hi, one, 21), b(l, lo, hi, two, 21);
+  std::mt19937_64 data(22), ra(23), rb(23);
+  const TransitionBatch batch = testing::RandomBatch<float>(l, 64, data);
+  for (int i = 0; i < 5; ++i) {
+    const SacStats sa = a.Update(batch, ra), sb = b.Update(batch, rb);
+    ASSERT_TRUE(sa.applied);
+    EXPECT_EQ(sa.critic_loss, sb.critic_loss);
+    EXPECT_EQ(sa.actor_loss, sb.actor_loss);
+    EXPECT_EQ(sa.kl, sb.kl);
+    EXPECT_EQ(sa.encoder_grad_norm, sb.encoder_grad_norm);
+  }
+  EXPECT_EQ(a.EncodeState(), b.EncodeState());
+  EXPECT_EQ(ra(), rb());
+}
+
 TEST(Sac, SettingsAreValidated) {
   const SacSettings defaults;
   EXPECT_NO_THROW(defaults.Validate());
@@ -195,6 +218,7 @@ TEST(Sac, SettingsAreValidated) {
   invalid([](SacSettings& s) { s.kl_weight = -1; });
   invalid([](SacSettings& s) { s.target_entropy = std::numeric_limits<double>::infinity(); });
   invalid([](SacSettings& s) { s.critic_hidden = {0}; });
+  invalid([](SacSettings& s) { s.threads = -1; });
   const WindowLayout l{2, 1, 3};
   TransitionBatch wrong;
   wrong.Resize(WindowLayout{2, 1, 4}, 3);
