@@ -92,7 +92,7 @@ struct DynamicsEnsemble::Member {
   std::vector<nn::Matrix<float>> best;  // snapshot of the best weights.
   double best_score = std::numeric_limits<double>::infinity();
   std::mt19937_64 rng;
-  std::vector<int> boot, batch_rows;
+  std::vector<int> boot, batch_rows, predict_rows;
   Eigen::MatrixXf hist, cur, tgt;
   Eigen::VectorXi len;
   nn::Matrix<float> adam_step = nn::Matrix<float>::Zero(1, 2);  // step count as (high, low) 2^20 digits.
@@ -433,20 +433,32 @@ void DynamicsEnsemble::Predict(const HistoryWindows& windows, const Eigen::Ref<c
   out->next_obs.resize(n, layout_.obs_dim);
   std::uniform_int_distribution<int> pick(0, static_cast<int>(elites_.size()) - 1);
   for (int i = 0; i < n; ++i) out->member(i) = elites_[pick(rng)];
-  // Rows grouped by member, each group through its member in one batch.
-  for (int e : elites_) {
-    predict_rows_.clear();
-    for (int i = 0; i < n; ++i)
-      if (out->member(i) == e) predict_rows_.push_back(i);
-    if (predict_rows_.empty()) continue;
-    Member& m = *members_[e];
-    ForwardRows(m, *predict_in_, predict_rows_, 0, static_cast<int>(predict_rows_.size()));
-    for (size_t k = 0; k < predict_rows_.size(); ++k) {
-      const int i = predict_rows_[k];
-      out->mean.row(i) = m.net.mean().row(k).cwiseProduct(tgt_std_) + tgt_mean_;
-      out->log_std.row(i) = m.net.log_std().row(k) + tgt_std_.array().log().matrix();
+  // Rows grouped by member, each group through its member in one batch; the
+  // members run in parallel (each owns its buffers; their rows are disjoint).
+  const int elites = static_cast<int>(elites_.size());
+  std::exception_ptr error;
+#pragma omp parallel for num_threads(threads()) schedule(dynamic, 1)
+  for (int q = 0; q < elites; ++q) {
+    try {
+      const int e = elites_[q];
+      Member& m = *members_[e];
+      std::vector<int>& rows = m.predict_rows;
+      rows.clear();
+      for (int i = 0; i < n; ++i)
+        if (out->member(i) == e) rows.push_back(i);
+      if (rows.empty()) continue;
+      ForwardRows(m, *predict_in_, rows, 0, static_cast<int>(rows.size()));
+      for (size_t k = 0; k < rows.size(); ++k) {
+        const int i = rows[k];
+        out->mean.row(i) = m.net.mean().row(k).cwiseProduct(tgt_std_) + tgt_mean_;
+        out->log_std.row(i) = m.net.log_std().row(k) + tgt_std_.array().log().matrix();
+      }
+    } catch (...) {
+#pragma omp critical
+      error = std::current_exception();
     }
   }
+  if (error) std::rethrow_exception(error);
   // Aleatoric sample, drawn in row order.
   std::normal_distribution<float> normal(0.f, 1.f);
   for (int i = 0; i < n; ++i) {

@@ -164,13 +164,6 @@ void SacT<T>::ZeroAllGrads() {
 }
 
 template <typename T>
-void SacT<T>::CriticForwards(int i) {
-  CriticWork& w = critic_work_[i];
-  w.next_q = CriticTarget(i).Infer(q_next_in_, &w.target_ws);
-  w.pi_q = Critic(i).Forward(q_pi_in_);
-}
-
-template <typename T>
 void SacT<T>::CriticBackwards(int i) {
   const int od = layout_.obs_dim, ad = layout_.act_dim, ld = policy_.latent_dim();
   CriticWork& w = critic_work_[i];
@@ -208,8 +201,9 @@ SacStats SacT<T>::Compute(const TransitionBatchT<T>& batch, std::mt19937_64& rng
   FillStandardNormal(rng, &eps_u_);
 
   // 1. Side by side: (a) z ~ p(z | window), keeping the encoder's caches for
-  //    step 4, and a~ ~ pi(o, z); (b) the target's z' and a' ~ pi(o', z') on
-  //    the window of o_{t+1}, cache-free (no gradient flows there).
+  //    step 4, and a~ ~ pi(o, z); (b) the target's z', a' ~ pi(o', z') and
+  //    Qtarg_i(o', a', z') on the window of o_{t+1}, cache-free (no gradient
+  //    flows there). The encoder's training pass is the longer of the two.
   RunPair(
       threads_,
       [&] {
@@ -235,10 +229,12 @@ SacStats SacT<T>::Compute(const TransitionBatchT<T>& batch, std::mt19937_64& rng
         q_next_in_.leftCols(od) = batch.next_obs;
         q_next_in_.middleCols(od, ad) = y_next_;
         q_next_in_.rightCols(ld) = next_ws_.x.rightCols(ld);
+        for (int i = 0; i < 2; ++i)
+          critic_work_[i].next_q = CriticTarget(i).Infer(q_next_in_, &critic_work_[i].target_ws);
       });
 
-  // 2. One critic per thread: Qtarg_i(o', a', z') and Q_i(o, a~, z).
-  RunPair(threads_, [&] { CriticForwards(0); }, [&] { CriticForwards(1); });
+  // 2. One critic per thread: Q_i(o, a~, z).
+  RunPair(threads_, [&] { w1.pi_q = q1_.Forward(q_pi_in_); }, [&] { w2.pi_q = q2_.Forward(q_pi_in_); });
   target_.array() = batch.reward.array() + gamma * (T(1) - batch.done.array()) *
                                                (w1.next_q.array().min(w2.next_q.array()) - alpha * logp_next_.array());
   st.target_mean = static_cast<double>(target_.mean());
@@ -271,14 +267,19 @@ SacStats SacT<T>::Compute(const TransitionBatchT<T>& batch, std::mt19937_64& rng
   st.kl = static_cast<double>(KlToStandardNormal<T>(enc.mean(), enc.log_std(), static_cast<T>(settings_.kl_weight),
                                                     &dmu_z_, &ds_z_));
 
-  // 4. The actor's and the encoder's backward passes, side by side.
+  // 4. The actor's and the encoder's backward passes side by side (the
+  //    critics' gradients are complete: their norm goes beside the actor).
   RunPair(
-      threads_, [&] { policy_.ActorBackward(dmean_, dlog_std_, nullptr); },
-      [&] { enc.Backward(dmu_z_, ds_z_); });
-
-  st.critic_grad_norm = nn::GlobalGradNorm(critic_params_);
-  st.actor_grad_norm = nn::GlobalGradNorm(actor_params_);
-  st.encoder_grad_norm = nn::GlobalGradNorm(encoder_params_);
+      threads_,
+      [&] {
+        policy_.ActorBackward(dmean_, dlog_std_, nullptr);
+        st.actor_grad_norm = nn::GlobalGradNorm(actor_params_);
+        st.critic_grad_norm = nn::GlobalGradNorm(critic_params_);
+      },
+      [&] {
+        enc.Backward(dmu_z_, ds_z_);
+        st.encoder_grad_norm = nn::GlobalGradNorm(encoder_params_);
+      });
   st.finite = std::isfinite(st.critic_loss) && std::isfinite(st.actor_loss) && std::isfinite(st.alpha_loss) &&
               std::isfinite(st.kl) && std::isfinite(st.critic_grad_norm) && std::isfinite(st.actor_grad_norm) &&
               std::isfinite(st.encoder_grad_norm) && std::isfinite(static_cast<double>(log_alpha_grad_(0, 0)));
@@ -316,8 +317,11 @@ SacStats SacT<T>::Update(const TransitionBatchT<T>& batch, std::mt19937_64& rng)
 
 template <typename T>
 bool SacT<T>::ParametersFinite() {
-  return AllFinite(critic_params_) && AllFinite(actor_params_) && AllFinite(encoder_params_) &&
-         AllFinite(target_params_) && log_alpha_.allFinite();
+  bool critics = false, policy = false;
+  RunPair(
+      threads_, [&] { critics = AllFinite(critic_params_) && AllFinite(target_params_); },
+      [&] { policy = AllFinite(actor_params_) && AllFinite(encoder_params_) && log_alpha_.allFinite(); });
+  return critics && policy;
 }
 
 template <typename T>

@@ -138,6 +138,7 @@ class SacT {
   double alpha() const;
   double target_entropy() const { return target_entropy_; }
   long updates() const { return updates_; }
+  int threads() const { return threads_; }  // settings().threads resolved (0: the number of cores).
   const SacSettings& settings() const { return settings_; }
   MetaPolicyT<T>& policy() { return policy_; }
 
@@ -162,7 +163,6 @@ class SacT {
   };
   nn::Mlp<T>& Critic(int i) { return i == 0 ? q1_ : q2_; }
   const nn::Mlp<T>& CriticTarget(int i) const { return i == 0 ? q1_target_ : q2_target_; }
-  void CriticForwards(int i);
   void CriticBackwards(int i);
   void Resize(int n);
   SacStats Compute(const TransitionBatchT<T>& batch, std::mt19937_64& rng);

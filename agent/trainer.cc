@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "agent/dynamics_model.h"
+#include "agent/run_pair.h"
 #include "envs/registry.h"
 #include "estimators/ensemble_error.h"
 
@@ -490,9 +491,25 @@ void Trainer::PolicyUpdates(int count) {
   if (model_ && d_model_.NumSteps() > 0) {
     n_model = static_cast<int>(std::lround(n * (1.0 - settings_.real_ratio) * decision_.model_weight));
   }
+  const int n_env = n - n_model;
+  env_rows_.resize(n_env);
+  model_rows_.resize(n_model);
+  const auto fill = [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      if (i < n_env)
+        d_env_.FillTransition(env_rows_[i], batch_, i);
+      else
+        d_model_.FillTransition(model_rows_[i - n_env], batch_, i);
+    }
+  };
+  // The halves meet on a 64-byte boundary of the column-major batch.
+  const int half = std::min(n, (n / 2 + 15) / 16 * 16);
   for (int g = 0; g < count; ++g) {
-    for (int i = 0; i < n - n_model; ++i) d_env_.FillTransition(d_env_.Sample(rng_), batch_, i);
-    for (int i = n - n_model; i < n; ++i) d_model_.FillTransition(d_model_.Sample(rng_), batch_, i);
+    // Every row's index first (the draws are those of filling row by row),
+    // then the two halves of the batch are copied side by side.
+    for (int i = 0; i < n_env; ++i) env_rows_[i] = d_env_.Sample(rng_);
+    for (int i = 0; i < n_model; ++i) model_rows_[i] = d_model_.Sample(rng_);
+    RunPair(sac_->threads(), [&] { fill(0, half); }, [&] { fill(half, n); });
     if (hooks_.before_policy_update) hooks_.before_policy_update(samples(), g, batch_);
     const SacStats st = sac_->Update(batch_, rng_);
     if (!st.finite || !st.parameters_finite) {

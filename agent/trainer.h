@@ -186,6 +186,8 @@ class Trainer {
   Eigen::MatrixXf act_obs_, act_action_;
   Eigen::VectorXd env_action_;
   TransitionBatch batch_, est_batch_;
+  std::vector<StepIndex> env_rows_;    // a policy batch's rows drawn from D_env,
+  std::vector<BranchStep> model_rows_;  // and from D_model.
   TrainerHooks hooks_;
 };
 

@@ -2,8 +2,9 @@
 // rollouts and policy updates, at MBPO-like settings (issue 7, Performance):
 // halfcheetah-fwd-bwd, E = 1000, M = 400, G = 20, B = 7, batch 256.
 //
-//   trainer_bench [--env NAME] [--algo m3po|m2po|pearl] [--steps S]
+//   trainer_bench [--env NAME] [--algo m3po|m2po|pearl] [--steps S] [--encoder-hidden H] [--threads T]
 //
+// --encoder-hidden and --threads default to the trainer's defaults.
 // Epoch 0 collects S random steps (no timing); epoch 1 is timed with every
 // part active. --steps S < 1000 times a shorter epoch and scales it to
 // E = 1000 (printed as such). The PyTorch comparison of one SAC update is
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
   m3po::agent::RetainFreedHeapMemory();
   std::string env = "halfcheetah-fwd-bwd", algo = "m3po";
   int steps = 1000;
+  m3po::agent::TrainerSettings s;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     if (a == "--env") {
@@ -29,8 +31,14 @@ int main(int argc, char** argv) {
       algo = argv[i + 1];
     } else if (a == "--steps") {
       steps = std::atoi(argv[i + 1]);
+    } else if (a == "--encoder-hidden") {
+      s.encoder_hidden = std::atoi(argv[i + 1]);
+    } else if (a == "--threads") {
+      s.threads = std::atoi(argv[i + 1]);
     } else {
-      std::fprintf(stderr, "usage: trainer_bench [--env NAME] [--algo m3po|m2po|pearl] [--steps S]\n");
+      std::fprintf(stderr,
+                   "usage: trainer_bench [--env NAME] [--algo m3po|m2po|pearl] [--steps S] [--encoder-hidden H] "
+                   "[--threads T]\n");
       return 2;
     }
   }
@@ -38,7 +46,6 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "trainer_bench: --steps must be >= 250 (one model refit and rollout batch)\n");
     return 2;
   }
-  m3po::agent::TrainerSettings s;
   s.env = env;
   s.algo = algo;
   s.epochs = 2;
@@ -59,8 +66,9 @@ int main(int argc, char** argv) {
     const m3po::agent::EpochTimes& e = t.last_epoch_times();
     const double scale = 1000.0 / steps;
     const double total = e.env + e.model + e.rollouts + e.policy;
-    std::printf("trainer_bench: %s, algo %s, E=%d%s, M=400, G=20, B=7, batch 256, k=1\n", env.c_str(),
-                algo.c_str(), steps, steps == 1000 ? "" : " (scaled to E=1000)");
+    std::printf("trainer_bench: %s, algo %s, E=%d%s, M=400, G=20, B=7, batch 256, k=1, encoder GRU %d, threads %d\n",
+                env.c_str(), algo.c_str(), steps, steps == 1000 ? "" : " (scaled to E=1000)", s.encoder_hidden,
+                s.threads);
     std::printf("  %-16s %10s\n", "part", "s/epoch");
     std::printf("  %-16s %10.2f\n", "environment", e.env * scale);
     std::printf("  %-16s %10.2f\n", "model training", e.model * scale);
