@@ -12,6 +12,7 @@ target_compile_definitions(nn_bench PRIVATE M3PO_NN_BENCH_TORCH="${CMAKE_CURRENT
 
 add_executable(trainer_bench trainer_bench.cc)
 target_link_libraries(trainer_bench PRIVATE m3po_agent)
+target_compile_definitions(trainer_bench PRIVATE M3PO_SAC_BENCH_TORCH="${CMAKE_CURRENT_SOURCE_DIR}/sac_bench_torch.py")
 # Meta-policy: SAC update, Act and pi_D fit at halfcheetah shapes (docs/agent.md).
 add_executable(sac_bench sac_bench.cc)
 target_link_libraries(sac_bench PRIVATE m3po_agent)

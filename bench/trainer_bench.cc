@@ -7,8 +7,9 @@
 // --encoder-hidden and --threads default to the trainer's defaults.
 // Epoch 0 collects S random steps (no timing); epoch 1 is timed with every
 // part active. --steps S < 1000 times a shorter epoch and scales it to
-// E = 1000 (printed as such). The PyTorch comparison of one SAC update is
-// bench/sac_bench (docs/performance.md).
+// E = 1000 (printed as such). The policy-update throughput is printed next to
+// PyTorch's on one SAC update of the same shapes (bench/sac_bench_torch.py,
+// as in bench/sac_bench, with the trainer's thread count), run afterwards.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -17,6 +18,7 @@
 
 #include "agent/heap_tuning.h"
 #include "agent/trainer.h"
+#include "bench/torch_script.h"
 
 int main(int argc, char** argv) {
   m3po::agent::RetainFreedHeapMemory();
@@ -77,7 +79,20 @@ int main(int argc, char** argv) {
     std::printf("  %-16s %10.2f   (target < 150 s)\n", "total", total * scale);
     std::printf("  %-16s %10.2f   (not in total: 5 episodes, checkpoint)\n", "eval + ckpt",
                 (e.evaluation + e.checkpoint) * scale);
-    std::printf("  policy updates: %.1f per second (batch 256)\n", 20.0 * steps / std::max(e.policy, 1e-9));
+    const double eigen_rate = 20.0 * steps / std::max(e.policy, 1e-9);
+    std::printf("  policy updates: %.1f per second (batch 256, sampling the batch included)\n", eigen_rate);
+    const int threads = t.sac().threads();
+    const auto torch = m3po::bench::RunTorchScript(
+        M3PO_SAC_BENCH_TORCH, {std::to_string(threads), "5", "40", std::to_string(s.encoder_hidden)});
+    if (torch.count("sac_update_ms") == 0) {
+      std::printf("  PyTorch SAC update: unavailable\n");
+    } else {
+      const double torch_rate = 1e3 / std::atof(torch.at("sac_update_ms").c_str());
+      std::printf("  PyTorch %s SAC update, same shapes, %d threads: %.1f per second (update alone); "
+                  "Eigen/torch %.2f x\n",
+                  torch.count("torch_version") ? torch.at("torch_version").c_str() : "?", threads, torch_rate,
+                  eigen_rate / torch_rate);
+    }
   } catch (const std::exception& ex) {
     std::fprintf(stderr, "trainer_bench: %s\n", ex.what());
     return 1;
