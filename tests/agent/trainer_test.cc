@@ -98,6 +98,25 @@ TEST_P(ResumeTest, KilledAndResumedRunGivesTheSameProgress) {
 
 INSTANTIATE_TEST_SUITE_P(Algos, ResumeTest, ::testing::Values("pearl", "m3po", "m2po"));
 
+// The model fit, the elites' predictions, a batch's sampling and the policy
+// update split their work over threads without changing a bit.
+TEST(TrainerTest, OneAndTwoThreadsGiveTheSameRun) {
+  TrainerSettings s = Tiny("m3po");
+  s.epochs = 2;
+  s.batch_size = 64;  // halves of 32 rows: 19 D_env and 13 D_model rows, then 32 D_model rows.
+  s.real_ratio = 0.3;
+  s.ensemble_size = 3;
+  s.elites = 2;       // two elites to predict side by side.
+  s.threads = 1;
+  const std::string a = TempDir("threads_1"), b = TempDir("threads_2");
+  Trainer(s, a).Run(nullptr);
+  s.threads = 2;
+  Trainer(s, b).Run(nullptr);
+  const std::string pa = m3po::testing::ReadFile(a + "/progress.csv");
+  EXPECT_EQ(std::count(pa.begin(), pa.end(), '\n'), 1 + 240 / 60);
+  EXPECT_EQ(WithoutWallTime(pa), WithoutWallTime(m3po::testing::ReadFile(b + "/progress.csv")));
+}
+
 TEST(TrainerTest, DifferentSeedsGiveDifferentRuns) {
   TrainerSettings s = Tiny("pearl");
   s.epochs = 1;
