@@ -42,7 +42,7 @@ struct TrainerSettings {
   double target_entropy = -1e9;         // <= -1e8 means -|A| (the SAC default).
   int latent_size = 5;                  // z (PEARL-style context encoder).
   double kl_weight = 0.1;               // KL(q(z|h) || N(0, I)) weight.
-  int encoder_hidden = 64;              // Context encoder's GRU width.
+  int encoder_hidden = 32;              // Context encoder's GRU width (docs/trainer.md: why 32).
 
   // Meta-model p_theta (section 6) / M2PO's MLP ensemble (agent/dynamics_ensemble.h).
   int ensemble_size = 7;                // B (MBPO 7).
