@@ -34,6 +34,24 @@ void FitColumns(const Eigen::Ref<const Eigen::MatrixXf>& x, Eigen::RowVectorXf* 
     if (!((*stdev)(j) >= kMinStd)) (*stdev)(j) = 1.f;
 }
 
+// body(i) for i in [0, count), one index at a time on `threads` OpenMP
+// threads (members own their buffers). An exception must not leave the
+// region, so the last one thrown is rethrown after the loop.
+template <typename Body>
+void ForEachInParallel(int threads, int count, const Body& body) {
+  std::exception_ptr error;
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
+  for (int i = 0; i < count; ++i) {
+    try {
+      body(i);
+    } catch (...) {
+#pragma omp critical
+      error = std::current_exception();
+    }
+  }
+  if (error) std::rethrow_exception(error);
+}
+
 // Per-member scores on some rows, in normalised units, with the per-dimension
 // squared errors kept for conversion to environment units.
 struct Score {
@@ -291,39 +309,31 @@ ModelTrainReport DynamicsEnsemble::Train(const TransitionBatch& data, std::mt199
   std::vector<char> finite(b, 1);
   int since_update = 0;
   for (int epoch = 0; epoch < settings_.max_epochs; ++epoch) {
-    std::exception_ptr error;
-#pragma omp parallel for num_threads(threads()) schedule(dynamic, 1)
-    for (int i = 0; i < b; ++i) {
-      try {
-        Member& m = *members_[i];
-        std::shuffle(m.boot.begin(), m.boot.end(), m.rng);
-        m.batch_rows.resize(bs);
-        m.tgt.resize(bs, target.cols());
-        double sum = 0;
-        for (int k = 0; k < batches; ++k) {
-          // Every minibatch is full: the last one wraps to the start of the
-          // shuffled resample (no reallocation, no tiny final step).
-          for (int j = 0; j < bs; ++j) m.batch_rows[j] = m.boot[(k * bs + j) % n_train];
-          for (int j = 0; j < bs; ++j) m.tgt.row(j) = target.row(m.batch_rows[j]);
-          m.net.ZeroGrad();
-          ForwardRows(m, in, m.batch_rows, 0, bs);
-          const float nll = m.net.Loss(m.tgt, penalty, true);
-          if (!std::isfinite(nll)) finite[i] = 0;
-          sum += nll;
-          if (settings_.grad_clip_norm > 0) nn::ClipGradNorm(m.params, settings_.grad_clip_norm);
-          m.adam->Step();
-        }
-        epoch_nll[i] = sum / batches;
-        Eigen::MatrixXf tbuf;
-        const Score s = ScoreMember(m.net, target, select_rows, settings_.eval_batch, &tbuf,
-                                    [&](int begin, int count) { ForwardRows(m, in, select_rows, begin, count); });
-        score[i] = s.mse();
-      } catch (...) {
-#pragma omp critical
-        error = std::current_exception();
+    ForEachInParallel(threads(), b, [&](int i) {
+      Member& m = *members_[i];
+      std::shuffle(m.boot.begin(), m.boot.end(), m.rng);
+      m.batch_rows.resize(bs);
+      m.tgt.resize(bs, target.cols());
+      double sum = 0;
+      for (int k = 0; k < batches; ++k) {
+        // Every minibatch is full: the last one wraps to the start of the
+        // shuffled resample (no reallocation, no tiny final step).
+        for (int j = 0; j < bs; ++j) m.batch_rows[j] = m.boot[(k * bs + j) % n_train];
+        for (int j = 0; j < bs; ++j) m.tgt.row(j) = target.row(m.batch_rows[j]);
+        m.net.ZeroGrad();
+        ForwardRows(m, in, m.batch_rows, 0, bs);
+        const float nll = m.net.Loss(m.tgt, penalty, true);
+        if (!std::isfinite(nll)) finite[i] = 0;
+        sum += nll;
+        if (settings_.grad_clip_norm > 0) nn::ClipGradNorm(m.params, settings_.grad_clip_norm);
+        m.adam->Step();
       }
-    }
-    if (error) std::rethrow_exception(error);
+      epoch_nll[i] = sum / batches;
+      Eigen::MatrixXf tbuf;
+      const Score s = ScoreMember(m.net, target, select_rows, settings_.eval_batch, &tbuf,
+                                  [&](int begin, int count) { ForwardRows(m, in, select_rows, begin, count); });
+      score[i] = s.mse();
+    });
     ++report.epochs;
     report.gradient_steps += batches;
     bool updated = false;
@@ -359,15 +369,14 @@ ModelTrainReport DynamicsEnsemble::Train(const TransitionBatch& data, std::mt199
   report.holdout.mse.assign(b, 0.0);
   const Eigen::VectorXd log_std_t = tgt_std_.cast<double>().array().log().transpose();
   const Eigen::VectorXd var_t = tgt_std_.cast<double>().array().square().transpose();
-#pragma omp parallel for num_threads(threads()) schedule(dynamic, 1)
-  for (int i = 0; i < b; ++i) {
+  ForEachInParallel(threads(), b, [&](int i) {
     Member& m = *members_[i];
     Eigen::MatrixXf tbuf;
     const Score s = ScoreMember(m.net, target, select_rows, settings_.eval_batch, &tbuf,
                                 [&](int begin, int count) { ForwardRows(m, in, select_rows, begin, count); });
     report.holdout.nll[i] = s.nll + log_std_t.sum();
     report.holdout.mse[i] = s.sse.cwiseProduct(var_t).mean();
-  }
+  });
   report.final_train_nll = std::accumulate(epoch_nll.begin(), epoch_nll.end(), 0.0) / b;
   report.finite = std::all_of(finite.begin(), finite.end(), [](char f) { return f != 0; }) &&
                   std::isfinite(report.final_train_nll);
@@ -390,15 +399,14 @@ ModelScores DynamicsEnsemble::Evaluate(const TransitionBatch& data) {
   scores.mse.assign(b, 0.0);
   const Eigen::VectorXd log_std_t = tgt_std_.cast<double>().array().log().transpose();
   const Eigen::VectorXd var_t = tgt_std_.cast<double>().array().square().transpose();
-#pragma omp parallel for num_threads(threads()) schedule(dynamic, 1)
-  for (int i = 0; i < b; ++i) {
+  ForEachInParallel(threads(), b, [&](int i) {
     Member& m = *members_[i];
     Eigen::MatrixXf tbuf;
     const Score s = ScoreMember(m.net, target, rows, settings_.eval_batch, &tbuf,
                                 [&](int begin, int count) { ForwardRows(m, in, rows, begin, count); });
     scores.nll[i] = s.nll + log_std_t.sum();
     scores.mse[i] = s.sse.cwiseProduct(var_t).mean();
-  }
+  });
   return scores;
 }
 
@@ -435,30 +443,21 @@ void DynamicsEnsemble::Predict(const HistoryWindows& windows, const Eigen::Ref<c
   for (int i = 0; i < n; ++i) out->member(i) = elites_[pick(rng)];
   // Rows grouped by member, each group through its member in one batch; the
   // members run in parallel (each owns its buffers; their rows are disjoint).
-  const int elites = static_cast<int>(elites_.size());
-  std::exception_ptr error;
-#pragma omp parallel for num_threads(threads()) schedule(dynamic, 1)
-  for (int q = 0; q < elites; ++q) {
-    try {
-      const int e = elites_[q];
-      Member& m = *members_[e];
-      std::vector<int>& rows = m.predict_rows;
-      rows.clear();
-      for (int i = 0; i < n; ++i)
-        if (out->member(i) == e) rows.push_back(i);
-      if (rows.empty()) continue;
-      ForwardRows(m, *predict_in_, rows, 0, static_cast<int>(rows.size()));
-      for (size_t k = 0; k < rows.size(); ++k) {
-        const int i = rows[k];
-        out->mean.row(i) = m.net.mean().row(k).cwiseProduct(tgt_std_) + tgt_mean_;
-        out->log_std.row(i) = m.net.log_std().row(k) + tgt_std_.array().log().matrix();
-      }
-    } catch (...) {
-#pragma omp critical
-      error = std::current_exception();
+  ForEachInParallel(threads(), static_cast<int>(elites_.size()), [&](int q) {
+    const int e = elites_[q];
+    Member& m = *members_[e];
+    std::vector<int>& rows = m.predict_rows;
+    rows.clear();
+    for (int i = 0; i < n; ++i)
+      if (out->member(i) == e) rows.push_back(i);
+    if (rows.empty()) return;
+    ForwardRows(m, *predict_in_, rows, 0, static_cast<int>(rows.size()));
+    for (size_t k = 0; k < rows.size(); ++k) {
+      const int i = rows[k];
+      out->mean.row(i) = m.net.mean().row(k).cwiseProduct(tgt_std_) + tgt_mean_;
+      out->log_std.row(i) = m.net.log_std().row(k) + tgt_std_.array().log().matrix();
     }
-  }
-  if (error) std::rethrow_exception(error);
+  });
   // Aleatoric sample, drawn in row order.
   std::normal_distribution<float> normal(0.f, 1.f);
   for (int i = 0; i < n; ++i) {
