@@ -7,13 +7,7 @@
 namespace m3po::agent {
 namespace {
 
-WindowLayout Layout() {
-  WindowLayout l;
-  l.obs_dim = 2;
-  l.act_dim = 1;
-  l.horizon = 4;
-  return l;
-}
+WindowLayout Layout() { return {2, 1, 4}; }  // |O| = 2, |A| = 1, H = 4.
 
 // A known model: o' = o + (1, a), r = o_x; it records the windows it was shown.
 class ShiftModel : public RolloutModel {

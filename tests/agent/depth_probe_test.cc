@@ -8,13 +8,7 @@
 namespace m3po::agent {
 namespace {
 
-WindowLayout Layout() {
-  WindowLayout l;
-  l.obs_dim = 2;
-  l.act_dim = 1;
-  l.horizon = 4;
-  return l;
-}
+WindowLayout Layout() { return {2, 1, 4}; }  // |O| = 2, |A| = 1, H = 4.
 
 // Real system: o' = o + (a, 0), r = 0. The model predicts delta o = (a + bias, 0)
 // and r = 0 with std 1e-4, so after j open-loop steps its o_{t+j} - o_t is

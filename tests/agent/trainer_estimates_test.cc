@@ -83,13 +83,32 @@ TEST(DecideKTest, Theorem7NeedsRewardErrorAndRMax) {
   EXPECT_EQ(DecideK(KSchedule::Parse("fixed:3"), 0, e, 0.9, 1).k, 3);
 }
 
-TEST(TrainerEstimatesTest, ShortM3poRunLogsEstimatesAndTheBoundK) {
+// Two epochs of a short M3PO run with a bound schedule: the estimates after
+// epoch 0, the k that DecideK makes of them for epoch 1, and progress.csv.
+struct BoundRun {
+  LiveEstimates estimates;
+  int want_k = 0;
+  std::map<std::string, std::vector<std::string>> cols;
+};
+
+BoundRun RunWithBound(const std::string& schedule, const std::string& name) {
   TrainerSettings s = Short("m3po");
-  s.k_schedule = "bound:kmax=5";
-  const std::string d = TempDir("m3po");
+  s.k_schedule = schedule;
+  const std::string d = TempDir(name);
   Trainer t(s, d);
   t.Run(nullptr, 1);
-  const LiveEstimates e = t.estimates();
+  BoundRun r;
+  r.estimates = t.estimates();
+  r.want_k = DecideK(KSchedule::Parse(schedule), 1, r.estimates, s.gamma, 1).k;
+  t.Run(nullptr);
+  r.cols = Columns(d + "/progress.csv");
+  return r;
+}
+
+TEST(TrainerEstimatesTest, ShortM3poRunLogsEstimatesAndTheBoundK) {
+  BoundRun run = RunWithBound("bound:kmax=5", "m3po");
+  const LiveEstimates& e = run.estimates;
+  auto& cols = run.cols;
   for (double v : {e.eps_m, e.eps_pi, e.eps_m_prime}) {
     EXPECT_TRUE(std::isfinite(v));
     EXPECT_GE(v, 0.0);
@@ -97,12 +116,9 @@ TEST(TrainerEstimatesTest, ShortM3poRunLogsEstimatesAndTheBoundK) {
   }
   EXPECT_TRUE(std::isfinite(e.eps_pi_kl));
   EXPECT_GT(e.r_max, 0.0);
-  const int want_k = DecideK(KSchedule::Parse(s.k_schedule), 1, e, s.gamma, 1).k;
-  t.Run(nullptr);
-  auto cols = Columns(d + "/progress.csv");
   ASSERT_EQ(cols["k"].size(), 2u);
   EXPECT_EQ(cols["k"][0], "1");  // Before the first estimates.
-  EXPECT_EQ(cols["k"][1], std::to_string(want_k));
+  EXPECT_EQ(cols["k"][1], std::to_string(run.want_k));
   for (const char* name : {"eps_m", "eps_pi", "eps_m_prime"}) {
     for (const std::string& cell : cols[name]) {
       const double v = std::stod(cell);
@@ -115,22 +131,16 @@ TEST(TrainerEstimatesTest, ShortM3poRunLogsEstimatesAndTheBoundK) {
 }
 
 TEST(TrainerEstimatesTest, DepthAwareRunLogsThePerDepthErrorsAndChoosesKFromThem) {
-  TrainerSettings s = Short("m3po");
-  s.k_schedule = "bound:theorem=depth,kmax=4";
-  const std::string d = TempDir("depth");
-  Trainer t(s, d);
-  t.Run(nullptr, 1);
-  const LiveEstimates e = t.estimates();
+  BoundRun run = RunWithBound("bound:theorem=depth,kmax=4", "depth");
+  const LiveEstimates& e = run.estimates;
+  auto& cols = run.cols;
   ASSERT_EQ(e.eps_m_prime_by_depth.size(), 10u);  // EstimateSettings' depths (>= the schedule's kmax).
   for (double v : e.eps_m_prime_by_depth) {
     EXPECT_GE(v, 0.0);
     EXPECT_LE(v, 1.0);
   }
-  const int want_k = DecideK(KSchedule::Parse(s.k_schedule), 1, e, s.gamma, 1).k;
-  t.Run(nullptr);
-  auto cols = Columns(d + "/progress.csv");
   ASSERT_EQ(cols["k"].size(), 2u);
-  EXPECT_EQ(cols["k"][1], std::to_string(want_k));
+  EXPECT_EQ(cols["k"][1], std::to_string(run.want_k));
   // The column holds the ten values, `;`-separated, of the row's epoch.
   std::stringstream cell(cols["eps_m_prime_by_depth"][0]);
   std::string v;

@@ -86,7 +86,7 @@ TEST(Gru, StepEqualsForwardOneStepAtATime) {
   EXPECT_LE((h - full).cwiseAbs().maxCoeff(), 1e-14);
 }
 
-TEST(Gru, BpttGradientsMatchFiniteDifferences) {
+TEST(Gru, BpttGradientsMatchFiniteDifferencesWithAndWithoutDx) {
   std::mt19937_64 rng(23);
   const int in = 3, hd = 4, steps = 5, n = 4;
   Gru<double> gru(in, hd, rng);
@@ -110,23 +110,12 @@ TEST(Gru, BpttGradientsMatchFiniteDifferences) {
   // Padded slots receive no gradient.
   EXPECT_EQ(dx.row(1).leftCols(3 * in).squaredNorm(), 0.0);
   EXPECT_EQ(dx.row(2).squaredNorm(), 0.0);
-}
-
-TEST(Gru, BackwardParamsOnlyGivesTheSameParameterGradients) {
-  std::mt19937_64 rng(25);
-  const int in = 3, hd = 4, steps = 5, n = 4;
-  Gru<double> gru(in, hd, rng);
-  ParamList<double> p;
-  gru.AppendParameters("gru/", &p);
-  const MatrixD x = testing::RandomMatrix(n, steps * in, rng), c = testing::RandomMatrix(n, hd, rng);
-  Eigen::VectorXi len(n);
-  len << 5, 2, 0, 4;
-  gru.Forward(x, steps, len);
-  gru.Backward(c);
+  // Without dx the parameter gradients are the same, bit for bit.
+  fb();
   std::vector<MatrixD> full;
   for (const auto& q : p) full.push_back(*q.grad);
   gru.ZeroGrad();
-  gru.Forward(x, steps, len);
+  forward();
   gru.BackwardParamsOnly(c);
   for (size_t i = 0; i < p.size(); ++i) EXPECT_EQ(*p[i].grad, full[i]) << p[i].name;
   EXPECT_GT(full[0].squaredNorm(), 0.0);
