@@ -1,5 +1,6 @@
-// m3po env list | info NAME | rollout NAME: the environments of envs/ from the command line.
+// m3po env list | info NAME | rollout NAME | render NAME: the environments of envs/ from the command line.
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <random>
 #include <sstream>
@@ -10,6 +11,7 @@
 #include "apps/cli.h"
 #include "envs/mujoco_env.h"
 #include "envs/registry.h"
+#include "envs/render.h"
 
 namespace m3po::apps {
 namespace {
@@ -19,7 +21,9 @@ namespace e = m3po::envs;
 const char* kUsage =
     "m3po env list\n"
     "       m3po env info NAME [--json]\n"
-    "       m3po env rollout NAME [--policy random|zero] [--episodes N] [--seed S] [--json]";
+    "       m3po env rollout NAME [--policy random|zero] [--episodes N] [--seed S] [--json]\n"
+    "       m3po env render NAME --out DIR [--policy random|zero] [--steps N] [--every K] [--seed S]\n"
+    "                       [--width W] [--height H]";
 
 std::string Num(double x) {
   char buf[32];
@@ -38,6 +42,34 @@ std::string Bounds(const e::EnvSpec& s) {
   }
   return r;
 }
+
+// The rollout and render policies: "random" draws each entry uniformly within
+// the bounds from rng, "zero" leaves the action at 0.
+class Policy {
+ public:
+  Policy(const std::string& name, const e::EnvSpec& spec, uint64_t seed)
+      : random_(name == "random"), spec_(spec), rng_(seed), action_(Eigen::VectorXd::Zero(spec.act_dim)) {
+    if (name != "random" && name != "zero") {
+      throw std::invalid_argument("--policy must be random or zero (got '" + name + "')");
+    }
+  }
+  const Eigen::VectorXd& Act() {
+    if (random_) {
+      for (int i = 0; i < spec_.act_dim; ++i) {
+        action_[i] = std::uniform_real_distribution<double>(spec_.action_low[i], spec_.action_high[i])(rng_);
+      }
+    }
+    return action_;
+  }
+
+ private:
+  bool random_;
+  const e::EnvSpec& spec_;
+  std::mt19937_64 rng_;
+  Eigen::VectorXd action_;
+};
+
+const char* kPolicyHelp = "random (uniform within the action bounds) | zero";
 
 std::string NameFrom(const po::variables_map& vm) {
   if (!vm.count("name")) throw std::invalid_argument("missing NAME (see `m3po env list`)");
@@ -65,10 +97,16 @@ int RunInfo(const Args& args) {
     for (int b = 0; b < mj->Model().nbody; ++b) total_mass += mj->Model().body_mass[b];
   }
   if (vm["json"].as<bool>()) {
+    std::string deviations = "[";
+    for (size_t i = 0; i < s.reference.deviations.size(); ++i) {
+      deviations += (i ? "," : "") + JsonString(s.reference.deviations[i]);
+    }
+    deviations += "]";
     JsonObject j;
     j.Add("name", s.name).Add("obs_dim", s.obs_dim).Add("act_dim", s.act_dim).Add("action_bounds", Bounds(s))
         .Add("episode_steps", s.episode_steps).Add("timestep", s.timestep).Add("frame_skip", s.frame_skip)
-        .Add("dt", s.dt).Add("task_process", s.task_process);
+        .Add("dt", s.dt).Add("task_process", s.task_process).Add("reference", s.reference.follows)
+        .AddRaw("deviations", deviations);
     if (mj) {
       j.Add("nq", mj->Model().nq).Add("nv", mj->Model().nv).Add("nu", mj->Model().nu)
           .Add("total_mass", total_mass);
@@ -89,6 +127,11 @@ int RunInfo(const Args& args) {
   } else {
     std::cout << "  physics           pure C++\n";
   }
+  std::cout << "  reference         " << s.reference.follows << "\n";
+  for (size_t i = 0; i < s.reference.deviations.size(); ++i) {
+    std::cout << (i ? "                    " : "  deviations        ") << i + 1 << ". " << s.reference.deviations[i]
+              << "\n";
+  }
   return 0;
 }
 
@@ -103,8 +146,7 @@ struct EpisodeSummary {
 int RunRollout(const Args& args) {
   po::options_description desc("env rollout");
   desc.add_options()("name", po::value<std::string>(), "environment name")(
-      "policy", po::value<std::string>()->default_value("random"),
-      "random (uniform within the action bounds) | zero")(
+      "policy", po::value<std::string>()->default_value("random"), kPolicyHelp)(
       "episodes", po::value<int>()->default_value(1), "number of episodes, >= 1")(
       "seed", po::value<uint64_t>()->default_value(0), "episode e resets with seed S + e; the random policy "
       "draws from its own generator seeded with S")(
@@ -114,29 +156,20 @@ int RunRollout(const Args& args) {
   po::variables_map vm;
   if (!ParseOrHelp(args, desc, kUsage, vm, std::cout, &pos)) return 0;
   const std::string policy = vm["policy"].as<std::string>();
-  if (policy != "random" && policy != "zero") {
-    throw std::invalid_argument("--policy must be random or zero (got '" + policy + "')");
-  }
   const int episodes = vm["episodes"].as<int>();
   if (episodes < 1) throw std::invalid_argument("--episodes must be >= 1 (got " + std::to_string(episodes) + ")");
   const uint64_t seed = vm["seed"].as<uint64_t>();
   auto env = e::MakeEnv(NameFrom(vm));
   const e::EnvSpec& s = env->Spec();
 
-  std::mt19937_64 policy_rng(seed);
-  Eigen::VectorXd action = Eigen::VectorXd::Zero(s.act_dim);
+  Policy pi(policy, s, seed);
   std::vector<EpisodeSummary> out;
   for (int ep = 0; ep < episodes; ++ep) {
     EpisodeSummary sum;
     env->Reset(seed + static_cast<uint64_t>(ep));
     sum.initial_task = env->Task().description;
     for (;;) {
-      if (policy == "random") {
-        for (int i = 0; i < s.act_dim; ++i) {
-          action[i] = std::uniform_real_distribution<double>(s.action_low[i], s.action_high[i])(policy_rng);
-        }
-      }
-      const e::StepResult& r = env->Step(action);
+      const e::StepResult& r = env->Step(pi.Act());
       ++sum.steps;
       sum.ret += r.reward;
       if (r.task.switched) sum.switches.emplace_back(sum.steps, r.task.description);
@@ -183,6 +216,70 @@ int RunRollout(const Args& args) {
   return 0;
 }
 
+int RunRender(const Args& args) {
+  po::options_description desc("env render");
+  desc.add_options()("name", po::value<std::string>(), "environment name (a MuJoCo env)")(
+      "out", po::value<std::string>(), "folder for the frames (created if missing): frame_00000.png, ...")(
+      "policy", po::value<std::string>()->default_value("random"), kPolicyHelp)(
+      "steps", po::value<int>()->default_value(200), "env steps to run, >= 1 (fewer if the episode ends)")(
+      "every", po::value<int>()->default_value(1), "a frame every K env steps, >= 1 (and one of the reset state)")(
+      "seed", po::value<uint64_t>()->default_value(0), "reset seed; the random policy's generator is seeded with it")(
+      "width", po::value<int>()->default_value(640), "frame width in pixels")(
+      "height", po::value<int>()->default_value(480), "frame height in pixels");
+  po::positional_options_description pos;
+  pos.add("name", 1);
+  po::variables_map vm;
+  if (!ParseOrHelp(args, desc, kUsage, vm, std::cout, &pos)) return 0;
+  if (!vm.count("out")) throw std::invalid_argument("missing --out DIR (the folder for the frames)");
+  const int steps = vm["steps"].as<int>(), every = vm["every"].as<int>();
+  if (steps < 1) throw std::invalid_argument("--steps must be >= 1 (got " + std::to_string(steps) + ")");
+  if (every < 1) throw std::invalid_argument("--every must be >= 1 (got " + std::to_string(every) + ")");
+  const uint64_t seed = vm["seed"].as<uint64_t>();
+  e::RenderSettings rs;
+  rs.width = vm["width"].as<int>();
+  rs.height = vm["height"].as<int>();
+  try {
+    rs.Validate();
+  } catch (const std::invalid_argument& ex) {
+    throw std::invalid_argument(std::string("--width/--height: ") + ex.what());
+  }
+  auto env = e::MakeEnv(NameFrom(vm));
+  auto* mj = dynamic_cast<e::MujocoEnv*>(env.get());
+  if (!mj) throw std::invalid_argument("env render: '" + env->Spec().name + "' is not a MuJoCo env, nothing to draw");
+  Policy pi(vm["policy"].as<std::string>(), env->Spec(), seed);
+  const std::string dir = vm["out"].as<std::string>();
+  std::filesystem::create_directories(dir);
+
+  e::OffscreenRenderer renderer(mj->Model(), rs);
+  std::vector<std::uint8_t> rgb;
+  int frames = 0;
+  const auto frame = [&] {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", frames++);
+    renderer.Render(mj->Model(), mj->Data(), rgb);
+    e::WritePng(dir + "/" + name, rs.width, rs.height, rgb);
+  };
+  env->Reset(seed);
+  std::cout << "env " << env->Spec().name << ", policy " << vm["policy"].as<std::string>() << ", seed " << seed
+            << ", a frame every " << every << " step(s)\n  step 0: " << env->Task().description << "\n";
+  frame();
+  int t = 0;
+  std::string end = "running";
+  while (t < steps) {
+    const e::StepResult& r = env->Step(pi.Act());
+    ++t;
+    if (r.task.switched) std::cout << "  step " << t << ": " << r.task.description << "\n";
+    if (t % every == 0) frame();
+    if (r.terminated || r.truncated) {
+      end = r.physics_error ? "physics-error" : r.terminated ? "terminated" : "truncated";
+      break;
+    }
+  }
+  std::cout << "wrote " << frames << " frames (" << rs.width << " x " << rs.height << ") of " << t
+            << " steps to " << dir << "/ (episode " << end << ")\n";
+  return 0;
+}
+
 }  // namespace
 
 int RunEnv(const Args& args) {
@@ -194,7 +291,8 @@ int RunEnv(const Args& args) {
   if (args[0] == "list") return RunList();
   if (args[0] == "info") return RunInfo(rest);
   if (args[0] == "rollout") return RunRollout(rest);
-  throw std::invalid_argument("unknown env action '" + args[0] + "' (list, info, rollout)");
+  if (args[0] == "render") return RunRender(rest);
+  throw std::invalid_argument("unknown env action '" + args[0] + "' (list, info, rollout, render)");
 }
 
 }  // namespace m3po::apps

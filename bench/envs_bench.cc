@@ -1,14 +1,14 @@
 // Env steps per second for every environment, next to raw mj_step on the same
-// model in the same run (issue 5's target: wrapper overhead < 10% of physics).
+// physics in the same run (the target: wrapper overhead < 10% of physics).
 // Usage: envs_bench [steps_per_env=5000] [seed=1] [env name: only this one]. Each measurement is the
 // best of 3 interleaved repetitions.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
 #include <string>
 #include <vector>
-#include <algorithm>
 
 #include "envs/mujoco_env.h"
 #include "envs/registry.h"
@@ -34,6 +34,16 @@ Eigen::MatrixXd Actions(const e::EnvSpec& spec, int n, uint64_t seed) {
   return a;
 }
 
+// What the raw loop needs to redo the wrapper's physics: from step `at` on,
+// this model (the task's parameters as the env set them), and at an episode
+// start this state.
+struct Change {
+  int at = 0;
+  e::ModelPtr model;
+  bool reset = false;
+  std::vector<double> qpos, qvel, warmstart;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -52,48 +62,65 @@ int main(int argc, char** argv) {
     auto env = e::MakeEnv(name);
     const Eigen::MatrixXd actions = Actions(env->Spec(), steps, seed);
     auto* mj = dynamic_cast<e::MujocoEnv*>(env.get());
-    // Episode starts (step index, qpos, qvel) of the wrapper's run, so the raw
-    // loop replays the same episodes with the same actions.
-    std::vector<int> starts;
-    std::vector<std::vector<double>> start_qpos, start_qvel;
-    const auto remember = [&](int t) {
-      if (!mj) return;
-      starts.push_back(t);
+    // The recorded run: episode starts, task switches and the controls the env
+    // wrote (crippled legs masked), so the raw loop replays the same physics.
+    std::vector<Change> changes;
+    Eigen::MatrixXd ctrl;
+    if (mj) ctrl.resize(mj->Model().nu, steps);
+    const auto remember = [&](int t, bool reset) {
+      Change c;
+      c.at = t;
+      c.model.reset(mj_copyModel(nullptr, &mj->Model()));
+      c.reset = reset;
       const mjData& d = mj->Data();
-      start_qpos.emplace_back(d.qpos, d.qpos + mj->Model().nq);
-      start_qvel.emplace_back(d.qvel, d.qvel + mj->Model().nv);
+      const int nq = mj->Model().nq, nv = mj->Model().nv;
+      if (reset) {
+        c.qpos.assign(d.qpos, d.qpos + nq);
+        c.qvel.assign(d.qvel, d.qvel + nv);
+        c.warmstart.assign(d.qacc_warmstart, d.qacc_warmstart + nv);
+      }
+      changes.push_back(std::move(c));
     };
     const auto run_env = [&](bool record) {
       env->Reset(seed);
-      if (record) remember(0);
+      if (record && mj) remember(0, true);
       uint64_t episode = 0;
       const auto t0 = Clock::now();
       for (int t = 0; t < steps; ++t) {
         const e::StepResult& r = env->Step(actions.col(t));
+        if (record && mj) {
+          ctrl.col(t) = Eigen::Map<const Eigen::VectorXd>(mj->Data().ctrl, mj->Model().nu);
+          if (r.task.switched) remember(t, false);
+        }
         if (r.terminated || r.truncated) {
           env->Reset(seed + (++episode));
-          if (record) remember(t + 1);
+          if (record && mj) remember(t + 1, true);
         }
       }
       return Seconds(t0, Clock::now());
     };
-    // Raw physics on the same model (as the wrapper left it): ctrl copied in,
-    // frame_skip mj_steps, nothing else.
+    // Raw physics: for every step the recorded ctrl copied in and frame_skip
+    // mj_steps, nothing else; models and episode starts switched where the env's were.
     e::DataPtr d = mj ? e::MakeData(&mj->Model()) : nullptr;
     const auto run_raw = [&] {
-      const mjModel& m = mj->Model();
       const int skip = env->Spec().frame_skip;
+      const mjModel* m = changes.front().model.get();
       size_t next = 0;
       const auto t0 = Clock::now();
       for (int t = 0; t < steps; ++t) {
-        if (next < starts.size() && starts[next] == t) {
-          mj_resetData(&m, d.get());
-          std::copy(start_qpos[next].begin(), start_qpos[next].end(), d->qpos);
-          std::copy(start_qvel[next].begin(), start_qvel[next].end(), d->qvel);
-          ++next;
+        // A switch recorded on step t changed the model before that step's physics.
+        for (; next < changes.size() && changes[next].at == t; ++next) {
+          const Change& c = changes[next];
+          m = c.model.get();
+          if (c.reset) {
+            mj_resetData(m, d.get());
+            std::copy(c.qpos.begin(), c.qpos.end(), d->qpos);
+            std::copy(c.qvel.begin(), c.qvel.end(), d->qvel);
+            std::copy(c.warmstart.begin(), c.warmstart.end(), d->qacc_warmstart);
+          }
         }
-        for (int i = 0; i < m.nu; ++i) d->ctrl[i] = actions(i, t);
-        for (int k = 0; k < skip; ++k) mj_step(&m, d.get());
+        for (int i = 0; i < m->nu; ++i) d->ctrl[i] = ctrl(i, t);
+        for (int k = 0; k < skip; ++k) mj_step(m, d.get());
       }
       return Seconds(t0, Clock::now());
     };

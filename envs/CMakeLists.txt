@@ -2,6 +2,9 @@
 # HalfCheetah-v4 and Hopper-v4).
 # Depends on nothing of ours.
 find_package(mujoco REQUIRED)
+# Offscreen rendering (render.cc): an EGL context from Mesa's surfaceless platform, frames as PNG.
+find_package(OpenGL REQUIRED COMPONENTS EGL)
+find_package(PNG REQUIRED)
 
 add_library(m3po_envs
   env.cc
@@ -21,8 +24,9 @@ add_library(m3po_envs
   half_cheetah.cc
   hopper.cc
   registry.cc
+  render.cc
 )
 target_include_directories(m3po_envs PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(m3po_envs PUBLIC Eigen3::Eigen mujoco::mujoco)
+target_link_libraries(m3po_envs PUBLIC Eigen3::Eigen mujoco::mujoco PRIVATE OpenGL::EGL PNG::PNG)
 # MJCF assets are read at run time from the source tree (override: $M3PO_ASSET_DIR).
 target_compile_definitions(m3po_envs PRIVATE M3PO_ASSET_DIR="${CMAKE_CURRENT_SOURCE_DIR}/assets")

@@ -11,6 +11,9 @@
 
 namespace m3po::envs {
 
+// The task process's description, up to its schedule (MujocoEnvDefinition::task).
+inline constexpr char kDirectionTask[] = "direction forward (+x) or backward (-x), drawn at reset and flipped";
+
 class DirectionTask {
  public:
   void Draw(std::mt19937_64& rng, bool initial, TaskInfo& task);

@@ -14,6 +14,14 @@
 
 namespace m3po::envs {
 
+// What an environment is a copy of, and where it departs from that copy
+// (docs/envs.md has the reasons); `m3po env info` prints both.
+struct EnvReference {
+  std::string follows;                  // The reference implementation (repository, file, class), or
+                                        // "none: ..." for m3po's own tasks.
+  std::vector<std::string> deviations;  // Every departure that remains, one sentence each.
+};
+
 // Static description of an environment. Every field is fixed after construction.
 struct EnvSpec {
   std::string name;                 // Registry name, e.g. "halfcheetah-fwd-bwd".
@@ -26,6 +34,7 @@ struct EnvSpec {
   int frame_skip = 1;               // Physics steps per env step (1 for pure C++ envs).
   double timestep = 0.0;            // Seconds per physics step.
   std::string task_process;         // One sentence: what the hidden task is and when it changes.
+  EnvReference reference;           // The implementation this env follows and its deviations.
 };
 
 // The hidden task, for logging only (the agent must not read it).

@@ -22,20 +22,15 @@ struct GymRewardWeights {
 };
 
 class GymLocomotionEnv : public MujocoEnv {
- public:
-  // Gym's episode (1000 steps, TimeLimit) and reset noise: qpos0 + U(-n, n), and
-  // qvel n * N(0, 1) (gaussian_qvel) or U(-n, n); no task switching.
-  static MujocoEnvSettings Settings(double reset_noise, bool gaussian_qvel);
-
  protected:
-  // gym_id (e.g. "Hopper-v4") names the task in the spec's task_process. Throws
+  // definition.task is set here, naming gym_id (e.g. "Hopper-v4"). Throws
   // std::invalid_argument if settings enable switching: there is one task.
-  GymLocomotionEnv(std::string name, const std::string& asset, int obs_dim, int frame_skip,
-                   const MujocoEnvSettings& settings, const GymRewardWeights& weights, const std::string& gym_id);
+  GymLocomotionEnv(MujocoEnvDefinition definition, const MujocoEnvSettings& settings,
+                   const GymRewardWeights& weights, const std::string& gym_id);
 
  private:
   void DrawTask(std::mt19937_64& rng, bool initial, TaskInfo& task) override;
-  void Reward(double x_before, double y_before, const Eigen::VectorXd& ctrl, StepResult& out) override;
+  void Reward(const Eigen::Vector2d& velocity, const Eigen::VectorXd& ctrl, StepResult& out) override;
   void SaveTask(StateWriter&) const override {}  // The task is constant.
   void RestoreTask(StateReader&) override {}
 

@@ -17,13 +17,13 @@ class HalfCheetahEnv final : public GymLocomotionEnv {
   static constexpr double kCtrlCost = 0.1;    // half_cheetah_v4.py: ctrl_cost_weight.
   static constexpr double kResetNoise = 0.1;  // reset_noise_scale.
   static constexpr int kFrameSkip = 5;
-  static MujocoEnvSettings DefaultSettings() { return Settings(kResetNoise, /*gaussian_qvel=*/true); }
+  static MujocoEnvSettings DefaultSettings();
   explicit HalfCheetahEnv(const MujocoEnvSettings& settings = DefaultSettings());
 
   bool IsTerminal(const Eigen::Ref<const Eigen::VectorXd>& obs) const override;
 
  private:
-  void Observe(Eigen::Ref<Eigen::VectorXd> obs) const override { CheetahObservation(*data_, obs); }
+  void Observe(Eigen::Ref<Eigen::VectorXd> obs) const override { CheetahObservation(*data_, 0, obs); }
 };
 
 }  // namespace m3po::envs

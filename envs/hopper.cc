@@ -7,6 +7,18 @@ namespace {
 
 constexpr int kObsDim = 11;
 
+MujocoEnvDefinition Definition() {
+  return {"hopper",
+          "hopper.xml",
+          kObsDim,
+          HopperEnv::kFrameSkip,
+          "",
+          {"Gymnasium's Hopper-v4 (openai/gym, gym/envs/mujoco/hopper_v4.py, assets/hopper.xml)",
+           {"a step that terminates at step 1000 is reported as terminated only (Gym's TimeLimit also flags it "
+            "truncated)"}},
+          "2.1.3 or later (Gym v4's mujoco bindings)"};
+}
+
 GymRewardWeights Weights() {
   GymRewardWeights w;
   w.ctrl_cost = HopperEnv::kCtrlCost;
@@ -27,8 +39,14 @@ bool UprightAndHigh(double z, double angle) {
 
 }  // namespace
 
+MujocoEnvSettings HopperEnv::DefaultSettings() {
+  // Gym's TimeLimit of 1000 steps; one task.
+  return ReferenceSettings({ResetNoise::Kind::kUniform, kResetNoise}, {ResetNoise::Kind::kUniform, kResetNoise},
+                           SwitchClock::kNever);
+}
+
 HopperEnv::HopperEnv(const MujocoEnvSettings& settings)
-    : GymLocomotionEnv("hopper", "hopper.xml", kObsDim, kFrameSkip, settings, Weights(), "Hopper-v4") {
+    : GymLocomotionEnv(Definition(), settings, Weights(), "Hopper-v4") {
   if (model_->nq != 6 || model_->nv != 6) throw std::invalid_argument("hopper.xml: Observe needs nq = nv = 6");
 }
 

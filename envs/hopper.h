@@ -30,7 +30,7 @@ class HopperEnv final : public GymLocomotionEnv {
   static constexpr double kMaxAngle = 0.2;         // healthy_angle_range (-0.2, 0.2).
   static constexpr double kVelocityClip = 10.0;    // _get_obs: clip(qvel, -10, 10).
   static constexpr int kFrameSkip = 4;
-  static MujocoEnvSettings DefaultSettings() { return Settings(kResetNoise, /*gaussian_qvel=*/false); }
+  static MujocoEnvSettings DefaultSettings();
   explicit HopperEnv(const MujocoEnvSettings& settings = DefaultSettings());
 
   bool IsTerminal(const Eigen::Ref<const Eigen::VectorXd>& obs) const override;

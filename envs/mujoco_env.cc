@@ -1,7 +1,11 @@
 #include "envs/mujoco_env.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <stdexcept>
+#include <utility>
 
 namespace m3po::envs {
 namespace {
@@ -13,13 +17,37 @@ void Require(bool ok, const char* name, const std::string& range, double value) 
   }
 }
 
-EnvSpec MakeSpec(std::string name, const mjModel& m, int obs_dim, int frame_skip, const MujocoEnvSettings& s,
-                 std::string task_process) {
+std::string Seconds(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", s);
+  return buf;
+}
+
+// The countdown's range in env steps under the settings' clock; {0, 0} for kNever.
+std::pair<int, int> SwitchSteps(const MujocoEnvSettings& s, double dt) {
+  s.Validate();  // Before the arithmetic: MakeSpec, which validates too, may run after this.
+  switch (s.switch_clock) {
+    case SwitchClock::kNever:
+      return {0, 0};
+    case SwitchClock::kSteps:
+      return {s.switch_min_steps, s.switch_max_steps};
+    case SwitchClock::kSimulatedTime:
+      break;
+  }
+  const long lo = std::lround(s.switch_min_seconds / dt), hi = std::lround(s.switch_max_seconds / dt);
+  Require(lo >= 1, "switch_min_seconds", ">= half an env step (dt = " + Seconds(dt) + " s)", s.switch_min_seconds);
+  Require(hi <= std::numeric_limits<int>::max(), "switch_max_seconds", "at most 2^31 env steps", s.switch_max_seconds);
+  return {static_cast<int>(lo), static_cast<int>(hi)};
+}
+
+double EnvStep(const MujocoEnvDefinition& def, const mjModel& m) { return m.opt.timestep * def.frame_skip; }
+
+EnvSpec MakeSpec(const MujocoEnvDefinition& def, const mjModel& m, const MujocoEnvSettings& s) {
   s.Validate();
-  if (frame_skip < 1) throw std::invalid_argument("frame_skip must be >= 1");
+  if (def.frame_skip < 1) throw std::invalid_argument("env '" + def.name + "': frame_skip must be >= 1");
   EnvSpec spec;
-  spec.name = std::move(name);
-  spec.obs_dim = obs_dim;
+  spec.name = def.name;
+  spec.obs_dim = def.obs_dim;
   spec.act_dim = m.nu;
   spec.action_low.resize(m.nu);
   spec.action_high.resize(m.nu);
@@ -31,10 +59,34 @@ EnvSpec MakeSpec(std::string name, const mjModel& m, int obs_dim, int frame_skip
     spec.action_high[i] = m.actuator_ctrlrange[2 * i + 1];
   }
   spec.episode_steps = s.episode_steps;
-  spec.frame_skip = frame_skip;
+  spec.frame_skip = def.frame_skip;
   spec.timestep = m.opt.timestep;
-  spec.dt = m.opt.timestep * frame_skip;
-  spec.task_process = std::move(task_process);
+  spec.dt = EnvStep(def, m);
+  spec.task_process = def.task;
+  spec.reference = def.reference;
+  const auto [lo, hi] = SwitchSteps(s, spec.dt);
+  if (s.switch_clock != SwitchClock::kNever) {
+    spec.task_process += " after every U{" + std::to_string(lo) + ".." + std::to_string(hi) + "} steps (" +
+                         Seconds(lo * spec.dt) + "-" + Seconds(hi * spec.dt) + " s of simulated time)";
+  }
+  // What every MuJoCo env here does differently from its Python reference.
+  if (!def.reference_mujoco.empty()) {
+    spec.reference.deviations.push_back("MuJoCo 2.2.2, not the reference's " + def.reference_mujoco +
+                                        ": the same model, other rounding");
+  }
+  spec.reference.deviations.push_back(
+      "random numbers from std::mt19937_64, not NumPy: a seed gives other starts, from the same distributions");
+  spec.reference.deviations.push_back(
+      "actions outside the bounds are clipped before any control cost (the reference charges the raw action; the "
+      "same for every action inside the bounds)");
+  spec.reference.deviations.push_back(
+      "a physics blow-up (a state entry beyond 1e4 or a MuJoCo warning) ends the episode with reward 0; the "
+      "reference has no such guard");
+  if (s.switch_clock == SwitchClock::kSteps) {
+    spec.reference.deviations.push_back(
+        "task switches timed in env steps (switch_clock = kSteps), not around every 15 s of simulated time "
+        "(paper A.11)");
+  }
   return spec;
 }
 
@@ -42,27 +94,62 @@ EnvSpec MakeSpec(std::string name, const mjModel& m, int obs_dim, int frame_skip
 
 void MujocoEnvSettings::Validate() const {
   Require(episode_steps >= 1, "episode_steps", ">= 1", episode_steps);
-  const bool off = switch_min_steps == 0 && switch_max_steps == 0;
-  Require(off || switch_min_steps >= 1, "switch_min_steps", ">= 1 (or 0 with switch_max_steps 0)",
-          switch_min_steps);
-  Require(off || switch_max_steps >= switch_min_steps, "switch_max_steps", ">= switch_min_steps",
-          switch_max_steps);
-  Require(reset_noise >= 0 && std::isfinite(reset_noise), "reset_noise", ">= 0", reset_noise);
+  if (switch_clock == SwitchClock::kSimulatedTime) {
+    Require(switch_min_seconds > 0 && std::isfinite(switch_min_seconds), "switch_min_seconds", "> 0",
+            switch_min_seconds);
+    Require(switch_max_seconds >= switch_min_seconds && std::isfinite(switch_max_seconds), "switch_max_seconds",
+            ">= switch_min_seconds", switch_max_seconds);
+  } else if (switch_clock == SwitchClock::kSteps) {
+    Require(switch_min_steps >= 1, "switch_min_steps", ">= 1", switch_min_steps);
+    Require(switch_max_steps >= switch_min_steps, "switch_max_steps", ">= switch_min_steps", switch_max_steps);
+  }
+  Require(qpos_noise.scale >= 0 && std::isfinite(qpos_noise.scale), "qpos_noise.scale", ">= 0", qpos_noise.scale);
+  Require(qvel_noise.scale >= 0 && std::isfinite(qvel_noise.scale), "qvel_noise.scale", ">= 0", qvel_noise.scale);
 }
 
-MujocoEnv::MujocoEnv(std::string name, const std::string& asset, int obs_dim, int frame_skip,
-                     const MujocoEnvSettings& settings, std::string task_process)
-    : MujocoEnv(std::move(name), LoadModelFile(asset), obs_dim, frame_skip, settings, std::move(task_process)) {}
+MujocoEnvSettings ReferenceSettings(const ResetNoise& qpos_noise, const ResetNoise& qvel_noise, SwitchClock clock) {
+  MujocoEnvSettings s;
+  s.switch_clock = clock;
+  s.qpos_noise = qpos_noise;
+  s.qvel_noise = qvel_noise;
+  return s;
+}
 
-MujocoEnv::MujocoEnv(std::string name, ModelPtr model, int obs_dim, int frame_skip,
-                     const MujocoEnvSettings& settings, std::string task_process)
-    : Env(MakeSpec(std::move(name), *model, obs_dim, frame_skip, settings, std::move(task_process)),
-          settings.switch_min_steps, settings.switch_max_steps),
+double SquaredExternalForces(const mjModel& m, const mjData& d, double clip) {
+  double sum = 0.0;
+  for (int i = 0; i < 6 * m.nbody; ++i) {
+    const double c = std::clamp(d.cfrc_ext[i], -clip, clip);
+    sum += c * c;
+  }
+  return sum;
+}
+
+MujocoEnv::MujocoEnv(const MujocoEnvDefinition& definition, const MujocoEnvSettings& settings)
+    : MujocoEnv(definition, LoadModelFile(definition.asset), settings) {}
+
+MujocoEnv::MujocoEnv(const MujocoEnvDefinition& definition, ModelPtr model, const MujocoEnvSettings& settings)
+    : Env(MakeSpec(definition, *model, settings), SwitchSteps(settings, EnvStep(definition, *model)).first,
+          SwitchSteps(settings, EnvStep(definition, *model)).second),
       settings_(settings),
       model_(std::move(model)),
       data_(MakeData(model_.get())) {
   ctrl_.setZero(model_->nu);
+  init_qpos_ = Eigen::Map<const Eigen::VectorXd>(model_->qpos0, model_->nq);
   if (model_->njnt > 0 && model_->jnt_type[0] == mjJNT_FREE) root_y_index_ = 1;
+}
+
+void MujocoEnv::TrackSubtreeCom(const std::string& body) {
+  com_body_ = mj_name2id(model_.get(), mjOBJ_BODY, body.c_str());
+  if (com_body_ < 0) throw std::invalid_argument("env '" + spec_.name + "': no body named " + body);
+}
+
+void MujocoEnv::StartFromNumeric(const std::string& name) {
+  const int id = mj_name2id(model_.get(), mjOBJ_NUMERIC, name.c_str());
+  if (id < 0 || model_->numeric_size[id] != model_->nq) {
+    throw std::invalid_argument("env '" + spec_.name + "': the model has no numeric '" + name + "' of nq = " +
+                                std::to_string(model_->nq) + " entries");
+  }
+  init_qpos_ = Eigen::Map<const Eigen::VectorXd>(model_->numeric_data + model_->numeric_adr[id], model_->nq);
 }
 
 void MujocoEnv::ActionToCtrl(const Eigen::VectorXd& action, Eigen::Ref<Eigen::VectorXd> ctrl) const {
@@ -71,11 +158,16 @@ void MujocoEnv::ActionToCtrl(const Eigen::VectorXd& action, Eigen::Ref<Eigen::Ve
 
 void MujocoEnv::ResetState(std::mt19937_64& rng, Eigen::Ref<Eigen::VectorXd> obs) {
   mj_resetData(model_.get(), data_.get());
-  const double n = settings_.reset_noise;
-  std::uniform_real_distribution<double> u(-n, n);
-  std::normal_distribution<double> g(0.0, 1.0);
-  for (int i = 0; i < model_->nq; ++i) data_->qpos[i] = model_->qpos0[i] + u(rng);
-  for (int i = 0; i < model_->nv; ++i) data_->qvel[i] = settings_.gaussian_qvel ? n * g(rng) : u(rng);
+  // One distribution object per vector, each reused across its entries.
+  const auto fill = [&rng](const ResetNoise& noise, int n, mjtNum* out) {
+    std::uniform_real_distribution<double> u(-noise.scale, noise.scale);
+    std::normal_distribution<double> g(0.0, 1.0);
+    for (int i = 0; i < n; ++i) out[i] += noise.kind == ResetNoise::Kind::kUniform ? u(rng) : noise.scale * g(rng);
+  };
+  Eigen::Map<Eigen::VectorXd>(data_->qpos, model_->nq) = init_qpos_;
+  Eigen::Map<Eigen::VectorXd>(data_->qvel, model_->nv).setZero();
+  fill(settings_.qpos_noise, model_->nq, data_->qpos);
+  fill(settings_.qvel_noise, model_->nv, data_->qvel);
   // As Gym's MujocoEnv.set_state (gym/envs/mujoco/mujoco_env.py): mj_forward
   // makes every derived quantity that of the drawn state, qacc_warmstart
   // included, where the next mj_step's constraint solve begins. Without it a
@@ -83,6 +175,10 @@ void MujocoEnv::ResetState(std::mt19937_64& rng, Eigen::Ref<Eigen::VectorXd> obs
   // differently from Gym's in the last bits, and chaos grows that (docs/envs.md,
   // MujocoEnvSettings).
   mj_forward(model_.get(), data_.get());
+  // The first step runs its own position stage, as mj_step after Gym's
+  // set_state does (a free joint's quaternion, normalised by mj_forward, is
+  // normalised once more there, which can move its last bit).
+  positions_fresh_ = false;
   Observe(obs);
 }
 
@@ -96,24 +192,80 @@ bool MujocoEnv::StateIsSane() const {
   return true;
 }
 
+Eigen::Vector2d MujocoEnv::TrackedPoint() const {
+  if (com_body_ >= 0) return {data_->subtree_com[3 * com_body_], data_->subtree_com[3 * com_body_ + 1]};
+  return {data_->qpos[0], root_y_index_ >= 0 ? data_->qpos[root_y_index_] : 0.0};
+}
+
+int MujocoEnv::Warnings() const {
+  int n = 0;
+  for (int i = 0; i < mjNWARNING; ++i) n += data_->warning[i].number;
+  return n;
+}
+
+void MujocoEnv::RunPositionStageAhead() {
+  warnings_before_fresh_ = Warnings();
+  fresh_qpos_ = Qpos();
+  mj_fwdPosition(model_.get(), data_.get());
+  // mj_kinematics normalises free and ball joints' quaternions in qpos itself;
+  // mj_step would do that at the start of the next step, so the state this
+  // step ends in keeps mj_step's qpos and the normalised one waits for reuse.
+  normalized_qpos_ = Qpos();
+  Eigen::Map<Eigen::VectorXd>(data_->qpos, model_->nq) = fresh_qpos_;
+  positions_fresh_ = true;
+}
+
+Eigen::Vector2d MujocoEnv::FirstStepFromPositions() {
+  // mj_step is mj_checkPos, mj_checkVel, mj_forward, mj_checkAcc and the
+  // integrator; mj_forward's first stage is mj_fwdPosition.
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  mj_checkPos(m, d);
+  mj_checkVel(m, d);
+  const bool reuse = positions_fresh_ && !Task().switched && Qpos() == fresh_qpos_;
+  if (reuse) {
+    Eigen::Map<Eigen::VectorXd>(d->qpos, m->nq) = normalized_qpos_;
+  } else {
+    mj_fwdPosition(m, d);
+  }
+  positions_fresh_ = false;
+  const Eigen::Vector2d start = TrackedPoint();
+  mj_forwardSkip(m, d, mjSTAGE_POS, 0);
+  mj_checkAcc(m, d);
+  if (m->opt.integrator == mjINT_RK4) {
+    mj_RungeKutta(m, d, 4);
+  } else {
+    mj_Euler(m, d);
+  }
+  return start;
+}
+
 void MujocoEnv::StepState(const Eigen::VectorXd& action, StepResult& out) {
   ActionToCtrl(action, ctrl_);
   Eigen::Map<Eigen::VectorXd>(data_->ctrl, model_->nu) = ctrl_;
-  const double x_before = data_->qpos[RootXIndex()];
-  const double y_before = root_y_index_ >= 0 ? data_->qpos[root_y_index_] : 0.0;
-  int warnings_before = 0;
-  for (int i = 0; i < mjNWARNING; ++i) warnings_before += data_->warning[i].number;
-  for (int k = 0; k < spec_.frame_skip; ++k) mj_step(model_.get(), data_.get());
-  int warnings_after = 0;
-  for (int i = 0; i < mjNWARNING; ++i) warnings_after += data_->warning[i].number;
+  const bool tracks_com = com_body_ >= 0;
+  // The warnings of a position stage run ahead at the end of the last step belong to this one.
+  const int warnings_before = tracks_com && positions_fresh_ ? warnings_before_fresh_ : Warnings();
+  Eigen::Vector2d before;
+  if (tracks_com) {
+    before = FirstStepFromPositions();
+  } else {
+    before = TrackedPoint();
+    mj_step(model_.get(), data_.get());
+  }
+  for (int k = 1; k < spec_.frame_skip; ++k) mj_step(model_.get(), data_.get());
   // MuJoCo resets the state itself on a bad qacc and raises a warning; either
   // that or a NaN/huge state ends the episode (Env::Step sets terminated).
-  if (warnings_after != warnings_before || !StateIsSane()) {
+  if (Warnings() != warnings_before || !StateIsSane()) {
     out.physics_error = true;
     return;
   }
+  // Contact forces first: they belong to the positions mj_step left, which the
+  // position stage below replaces.
+  if (external_forces_) mj_rnePostConstraint(model_.get(), data_.get());
+  if (tracks_com) RunPositionStageAhead();
   Observe(out.obs);
-  Reward(x_before, y_before, ctrl_, out);
+  Reward((TrackedPoint() - before) / spec_.dt, ctrl_, out);
 }
 
 void MujocoEnv::RefreshConstants() {
@@ -168,6 +320,7 @@ void MujocoEnv::RestoreDerived(StateReader& r) {
   }
   r.Tag("task");
   RestoreTask(r);  // May call RefreshConstants, which keeps the state just restored.
+  positions_fresh_ = false;  // The next step runs the position stage itself.
 }
 
 }  // namespace m3po::envs

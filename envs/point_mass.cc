@@ -29,6 +29,7 @@ EnvSpec MakeSpec(const PointMassSettings& s) {
   spec.task_process = "goal direction +x or -x, drawn uniformly at reset and flipped after every U{" +
                       std::to_string(s.switch_min_steps) + ".." + std::to_string(s.switch_max_steps) +
                       "} steps";
+  spec.reference.follows = "none: m3po's own task for tests and the default demo (docs/envs.md, point-mass)";
   return spec;
 }
 

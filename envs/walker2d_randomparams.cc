@@ -5,20 +5,33 @@
 #include <stdexcept>
 
 namespace m3po::envs {
+namespace {
+
+MujocoEnvDefinition Definition() {
+  return {"walker2d-randomparams",
+          "walker2d.xml",
+          17,
+          Walker2dRandomParamsEnv::kFrameSkip,
+          "torso mass and ground friction each scaled by 1.5^u, u ~ U[-3, 3], drawn at reset and redrawn",
+          {"rand_param_envs' Walker2DRandParamsEnv (dennisl88/rand_param_envs, rand_param_envs/"
+           "walker_rand_params.py, base.py: RandomEnv, log_scale_limit 3) on Gym's walker2d.xml with frame skip 5; "
+           "the parameters switch within the episode as in the paper (A.11)",
+           {"randomised: the torso's mass and inertia (one factor) and every geom's sliding friction (one factor), "
+            "as the paper's 'torso mass and ground friction'; RandomEnv scales every body mass, inertia entry and "
+            "friction entry by its own 1.5^u and every dof damping by 1.3^u",
+            "derived model constants are refreshed after a mass change (mj_setConst); RandomEnv writes body_mass "
+            "alone"}},
+          "1.31 (rand_param_envs' own gym on mujoco-py 0.5)"};
+}
+
+}  // namespace
 
 MujocoEnvSettings Walker2dRandomParamsEnv::DefaultSettings() {
-  MujocoEnvSettings s;
-  s.reset_noise = 5e-3;
-  s.gaussian_qvel = false;
-  return s;
+  return ReferenceSettings({ResetNoise::Kind::kUniform, kResetNoise}, {ResetNoise::Kind::kUniform, kResetNoise});
 }
 
 Walker2dRandomParamsEnv::Walker2dRandomParamsEnv(const MujocoEnvSettings& settings)
-    : MujocoEnv("walker2d-randomparams", "walker2d.xml", 17, 4, settings,
-                "torso mass and ground friction each scaled by 1.5^u, u ~ U[-3, 3], drawn at reset and redrawn "
-                "after every U{" +
-                    std::to_string(settings.switch_min_steps) + ".." + std::to_string(settings.switch_max_steps) +
-                    "} steps") {
+    : MujocoEnv(Definition(), settings) {
   torso_ = mj_name2id(model_.get(), mjOBJ_BODY, "torso");
   if (torso_ < 0) throw std::invalid_argument("walker2d.xml: no body named torso");
   nominal_mass_ = model_->body_mass[torso_];
@@ -35,7 +48,8 @@ bool Walker2dRandomParamsEnv::IsTerminal(const Eigen::Ref<const Eigen::VectorXd>
 
 void Walker2dRandomParamsEnv::Observe(Eigen::Ref<Eigen::VectorXd> obs) const {
   obs.head<8>() = Eigen::Map<const Eigen::Matrix<double, 8, 1>>(data_->qpos + 1);
-  obs.segment<9>(8) = Eigen::Map<const Eigen::Matrix<double, 9, 1>>(data_->qvel);
+  obs.segment<9>(8) =
+      Eigen::Map<const Eigen::Matrix<double, 9, 1>>(data_->qvel).cwiseMax(-kVelocityClip).cwiseMin(kVelocityClip);
 }
 
 void Walker2dRandomParamsEnv::Apply() {
@@ -57,8 +71,9 @@ void Walker2dRandomParamsEnv::DrawTask(std::mt19937_64& rng, bool initial, TaskI
   task.description = buf;
 }
 
-void Walker2dRandomParamsEnv::Reward(double x_before, double, const Eigen::VectorXd& ctrl, StepResult& out) {
-  const double vx = (data_->qpos[0] - x_before) / spec_.dt;
+void Walker2dRandomParamsEnv::Reward(const Eigen::Vector2d& velocity, const Eigen::VectorXd& ctrl,
+                                     StepResult& out) {
+  const double vx = velocity.x();
   out.task_reward = vx;  // The task changes the dynamics, not the reward's form.
   out.reward = vx + kAliveBonus - kCtrlCost * ctrl.squaredNorm();
 }

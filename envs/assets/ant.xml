@@ -1,80 +1,80 @@
-<!-- m3po's quadruped ant: a spherical torso on a free joint and four 2-link legs
-     (8 actuated hinges). Dimensions, masses, ranges and gears: docs/envs.md. -->
+<!-- m3po's ant: the numbers of Gym's ant.xml (openai/gym, gym/envs/mujoco/assets/ant.xml), with its
+     body, joint and geom names and its actuator order (hip_4, ankle_4, hip_1, ankle_1, ..., which
+     Learning to Adapt's crippled-leg indices assume). A sphere torso on a free joint, four legs of
+     three capsules, 8 actuated hinges; RK4 at 0.01 s. Only what the physics reads is kept, plus the
+     init_qpos numeric that rllab-style envs (L2A's) start from. Masses, ranges: docs/envs.md. -->
 <mujoco model="ant">
-  <compiler angle="degree" inertiafromgeom="true" autolimits="true"/>
-  <option timestep="0.01" integrator="RK4"/>
-  <size njmax="500" nconmax="100"/>
+  <compiler angle="degree" coordinate="local" inertiafromgeom="true"/>
+  <option integrator="RK4" timestep="0.01"/>
+  <custom>
+    <!-- Torso 0.55 m up, upright, hips at 0 and ankles at +-1 rad (inside their ranges). -->
+    <numeric name="init_qpos" data="0 0 0.55 1 0 0 0 0 1 0 -1 0 -1 0 1"/>
+  </custom>
   <default>
-    <joint type="hinge" armature="1" damping="1" limited="true"/>
-    <geom type="capsule" contype="1" conaffinity="0" condim="3" density="5.0" friction="1 0.5 0.5" margin="0.01"
-          rgba="0.8 0.6 0.4 1"/>
-    <motor ctrllimited="true" ctrlrange="-1 1" gear="150"/>
+    <joint armature="1" damping="1" limited="true"/>
+    <geom conaffinity="0" condim="3" density="5.0" friction="1 0.5 0.5" margin="0.01" rgba="0.8 0.6 0.4 1"/>
   </default>
   <worldbody>
     <light pos="0 0 10" dir="0 0 -1" directional="true"/>
-    <geom name="floor" type="plane" size="200 200 0.1" conaffinity="1" rgba="0.8 0.9 0.8 1"/>
+    <!-- Drawn 200 m wide (Gym's 40): planes are infinite for collisions. -->
+    <geom name="floor" type="plane" pos="0 0 0" size="200 200 40" conaffinity="1" condim="3" rgba="0.8 0.9 0.8 1"/>
     <body name="torso" pos="0 0 0.75">
-      <joint name="root" type="free" limited="false" armature="0" damping="0" margin="0.01"/>
-      <geom name="torso" type="sphere" size="0.25"/>
-      <!-- Leg 1: front left (+x, +y). -->
-      <body name="leg1">
-        <geom name="leg1_aux" fromto="0 0 0 0.2 0.2 0" size="0.08"/>
-        <body name="leg1_hip" pos="0.2 0.2 0">
-          <joint name="hip_1" axis="0 0 1" range="-30 30"/>
-          <geom name="leg1_thigh" fromto="0 0 0 0.2 0.2 0" size="0.08"/>
-          <body name="leg1_ankle" pos="0.2 0.2 0">
-            <joint name="ankle_1" axis="-1 1 0" range="30 70"/>
-            <geom name="leg1_shin" fromto="0 0 0 0.4 0.4 0" size="0.08"/>
+      <geom name="torso_geom" type="sphere" pos="0 0 0" size="0.25"/>
+      <joint name="root" type="free" pos="0 0 0" armature="0" damping="0" limited="false" margin="0.01"/>
+      <body name="front_left_leg" pos="0 0 0">
+        <geom name="aux_1_geom" type="capsule" fromto="0 0 0 0.2 0.2 0" size="0.08"/>
+        <body name="aux_1" pos="0.2 0.2 0">
+          <joint name="hip_1" type="hinge" pos="0 0 0" axis="0 0 1" range="-30 30"/>
+          <geom name="left_leg_geom" type="capsule" fromto="0 0 0 0.2 0.2 0" size="0.08"/>
+          <body pos="0.2 0.2 0">
+            <joint name="ankle_1" type="hinge" pos="0 0 0" axis="-1 1 0" range="30 70"/>
+            <geom name="left_ankle_geom" type="capsule" fromto="0 0 0 0.4 0.4 0" size="0.08"/>
           </body>
         </body>
       </body>
-      <!-- Leg 2: front right (-x, +y). -->
-      <body name="leg2">
-        <geom name="leg2_aux" fromto="0 0 0 -0.2 0.2 0" size="0.08"/>
-        <body name="leg2_hip" pos="-0.2 0.2 0">
-          <joint name="hip_2" axis="0 0 1" range="-30 30"/>
-          <geom name="leg2_thigh" fromto="0 0 0 -0.2 0.2 0" size="0.08"/>
-          <body name="leg2_ankle" pos="-0.2 0.2 0">
-            <joint name="ankle_2" axis="1 1 0" range="-70 -30"/>
-            <geom name="leg2_shin" fromto="0 0 0 -0.4 0.4 0" size="0.08"/>
+      <body name="front_right_leg" pos="0 0 0">
+        <geom name="aux_2_geom" type="capsule" fromto="0 0 0 -0.2 0.2 0" size="0.08"/>
+        <body name="aux_2" pos="-0.2 0.2 0">
+          <joint name="hip_2" type="hinge" pos="0 0 0" axis="0 0 1" range="-30 30"/>
+          <geom name="right_leg_geom" type="capsule" fromto="0 0 0 -0.2 0.2 0" size="0.08"/>
+          <body pos="-0.2 0.2 0">
+            <joint name="ankle_2" type="hinge" pos="0 0 0" axis="1 1 0" range="-70 -30"/>
+            <geom name="right_ankle_geom" type="capsule" fromto="0 0 0 -0.4 0.4 0" size="0.08"/>
           </body>
         </body>
       </body>
-      <!-- Leg 3: back left (-x, -y). -->
-      <body name="leg3">
-        <geom name="leg3_aux" fromto="0 0 0 -0.2 -0.2 0" size="0.08"/>
-        <body name="leg3_hip" pos="-0.2 -0.2 0">
-          <joint name="hip_3" axis="0 0 1" range="-30 30"/>
-          <geom name="leg3_thigh" fromto="0 0 0 -0.2 -0.2 0" size="0.08"/>
-          <body name="leg3_ankle" pos="-0.2 -0.2 0">
-            <joint name="ankle_3" axis="-1 1 0" range="-70 -30"/>
-            <geom name="leg3_shin" fromto="0 0 0 -0.4 -0.4 0" size="0.08"/>
+      <body name="back_leg" pos="0 0 0">
+        <geom name="aux_3_geom" type="capsule" fromto="0 0 0 -0.2 -0.2 0" size="0.08"/>
+        <body name="aux_3" pos="-0.2 -0.2 0">
+          <joint name="hip_3" type="hinge" pos="0 0 0" axis="0 0 1" range="-30 30"/>
+          <geom name="back_leg_geom" type="capsule" fromto="0 0 0 -0.2 -0.2 0" size="0.08"/>
+          <body pos="-0.2 -0.2 0">
+            <joint name="ankle_3" type="hinge" pos="0 0 0" axis="-1 1 0" range="-70 -30"/>
+            <geom name="third_ankle_geom" type="capsule" fromto="0 0 0 -0.4 -0.4 0" size="0.08"/>
           </body>
         </body>
       </body>
-      <!-- Leg 4: back right (+x, -y). -->
-      <body name="leg4">
-        <geom name="leg4_aux" fromto="0 0 0 0.2 -0.2 0" size="0.08"/>
-        <body name="leg4_hip" pos="0.2 -0.2 0">
-          <joint name="hip_4" axis="0 0 1" range="-30 30"/>
-          <geom name="leg4_thigh" fromto="0 0 0 0.2 -0.2 0" size="0.08"/>
-          <body name="leg4_ankle" pos="0.2 -0.2 0">
-            <joint name="ankle_4" axis="1 1 0" range="30 70"/>
-            <geom name="leg4_shin" fromto="0 0 0 0.4 -0.4 0" size="0.08"/>
+      <body name="right_back_leg" pos="0 0 0">
+        <geom name="aux_4_geom" type="capsule" fromto="0 0 0 0.2 -0.2 0" size="0.08"/>
+        <body name="aux_4" pos="0.2 -0.2 0">
+          <joint name="hip_4" type="hinge" pos="0 0 0" axis="0 0 1" range="-30 30"/>
+          <geom name="rightback_leg_geom" type="capsule" fromto="0 0 0 0.2 -0.2 0" size="0.08"/>
+          <body pos="0.2 -0.2 0">
+            <joint name="ankle_4" type="hinge" pos="0 0 0" axis="1 1 0" range="30 70"/>
+            <geom name="fourth_ankle_geom" type="capsule" fromto="0 0 0 0.4 -0.4 0" size="0.08"/>
           </body>
         </body>
       </body>
     </body>
   </worldbody>
-  <!-- Leg i drives actuators 2(i-1) (hip) and 2(i-1)+1 (ankle). -->
   <actuator>
-    <motor name="hip_1" joint="hip_1"/>
-    <motor name="ankle_1" joint="ankle_1"/>
-    <motor name="hip_2" joint="hip_2"/>
-    <motor name="ankle_2" joint="ankle_2"/>
-    <motor name="hip_3" joint="hip_3"/>
-    <motor name="ankle_3" joint="ankle_3"/>
-    <motor name="hip_4" joint="hip_4"/>
-    <motor name="ankle_4" joint="ankle_4"/>
+    <motor joint="hip_4" ctrllimited="true" ctrlrange="-1 1" gear="150"/>
+    <motor joint="ankle_4" ctrllimited="true" ctrlrange="-1 1" gear="150"/>
+    <motor joint="hip_1" ctrllimited="true" ctrlrange="-1 1" gear="150"/>
+    <motor joint="ankle_1" ctrllimited="true" ctrlrange="-1 1" gear="150"/>
+    <motor joint="hip_2" ctrllimited="true" ctrlrange="-1 1" gear="150"/>
+    <motor joint="ankle_2" ctrllimited="true" ctrlrange="-1 1" gear="150"/>
+    <motor joint="hip_3" ctrllimited="true" ctrlrange="-1 1" gear="150"/>
+    <motor joint="ankle_3" ctrllimited="true" ctrlrange="-1 1" gear="150"/>
   </actuator>
 </mujoco>

@@ -1,51 +1,66 @@
-<!-- m3po's humanoid: 13 bodies (torso with head and upper waist, lower waist, pelvis, two 3-body legs,
-     two 2-body arms), a free root and 17 actuated hinges. Dimensions, masses, ranges and gears:
-     docs/envs.md. -->
+<!-- m3po's humanoid: the numbers of Gym's humanoid.xml (openai/gym, gym/envs/mujoco/assets/humanoid.xml),
+     the model PEARL's humanoid-dir loads, with its body, joint and geom names. 13 bodies (torso with
+     head and upper waist, lower waist, pelvis, thigh/shin/foot per leg, upper/lower arm per arm), a
+     free root 1.4 m up, 17 actuated hinges and two fixed hip-knee tendons; RK4 with PGS (50
+     iterations) at 0.003 s. Only what the physics reads is kept: no textures, materials, cameras or
+     geom user data. Masses, ranges and gears: docs/envs.md. -->
 <mujoco model="humanoid">
-  <compiler angle="degree" inertiafromgeom="true" autolimits="true"/>
-  <option timestep="0.003" integrator="RK4" iterations="50" solver="PGS"/>
-  <size njmax="500" nconmax="100"/>
+  <compiler angle="degree" inertiafromgeom="true"/>
   <default>
-    <joint type="hinge" armature="1" damping="1" limited="true"/>
-    <geom type="capsule" contype="1" conaffinity="1" condim="1" margin="0.001" rgba="0.8 0.6 0.4 1"/>
+    <joint armature="1" damping="1" limited="true"/>
+    <geom conaffinity="1" condim="1" contype="1" margin="0.001" rgba="0.8 0.6 0.4 1"/>
     <motor ctrllimited="true" ctrlrange="-0.4 0.4"/>
   </default>
+  <option integrator="RK4" iterations="50" solver="PGS" timestep="0.003"/>
   <worldbody>
     <light pos="0 0 10" dir="0 0 -1" directional="true"/>
-    <geom name="floor" type="plane" size="200 200 0.125" condim="3" friction="1 0.1 0.1" rgba="0.8 0.9 0.8 1"/>
+    <!-- Drawn 200 m wide (Gym's 20): planes are infinite for collisions. -->
+    <geom name="floor" type="plane" pos="0 0 0" size="200 200 0.125" condim="3" friction="1 0.1 0.1"
+          rgba="0.8 0.9 0.8 1"/>
     <body name="torso" pos="0 0 1.4">
-      <joint name="root" type="free" limited="false" armature="0" damping="0" stiffness="0"/>
-      <geom name="torso" fromto="0 -0.07 0 0 0.07 0" size="0.07"/>
+      <joint name="root" type="free" pos="0 0 0" armature="0" damping="0" limited="false" stiffness="0"/>
+      <geom name="torso1" type="capsule" fromto="0 -0.07 0 0 0.07 0" size="0.07"/>
       <geom name="head" type="sphere" pos="0 0 0.19" size="0.09"/>
-      <geom name="uwaist" fromto="-0.01 -0.06 -0.12 -0.01 0.06 -0.12" size="0.06"/>
+      <geom name="uwaist" type="capsule" fromto="-0.01 -0.06 -0.12 -0.01 0.06 -0.12" size="0.06"/>
       <body name="lwaist" pos="-0.01 0 -0.26" quat="1 0 -0.002 0">
-        <geom name="lwaist" fromto="0 -0.06 0 0 0.06 0" size="0.06"/>
-        <joint name="abdomen_z" axis="0 0 1" pos="0 0 0.065" range="-45 45" stiffness="20" damping="5" armature="0.02"/>
-        <joint name="abdomen_y" axis="0 1 0" pos="0 0 0.065" range="-75 30" stiffness="10" damping="5" armature="0.02"/>
+        <geom name="lwaist" type="capsule" fromto="0 -0.06 0 0 0.06 0" size="0.06"/>
+        <joint name="abdomen_z" type="hinge" pos="0 0 0.065" axis="0 0 1" range="-45 45" stiffness="20" damping="5"
+               armature="0.02"/>
+        <joint name="abdomen_y" type="hinge" pos="0 0 0.065" axis="0 1 0" range="-75 30" stiffness="10" damping="5"
+               armature="0.02"/>
         <body name="pelvis" pos="0 0 -0.165" quat="1 0 -0.002 0">
-          <joint name="abdomen_x" axis="1 0 0" pos="0 0 0.1" range="-35 35" stiffness="10" damping="5" armature="0.02"/>
-          <geom name="butt" fromto="-0.02 -0.07 0 -0.02 0.07 0" size="0.09"/>
+          <joint name="abdomen_x" type="hinge" pos="0 0 0.1" axis="1 0 0" range="-35 35" stiffness="10" damping="5"
+                 armature="0.02"/>
+          <geom name="butt" type="capsule" fromto="-0.02 -0.07 0 -0.02 0.07 0" size="0.09"/>
           <body name="right_thigh" pos="0 -0.1 -0.04">
-            <joint name="right_hip_x" axis="1 0 0" range="-25 5" stiffness="10" damping="5" armature="0.01"/>
-            <joint name="right_hip_z" axis="0 0 1" range="-60 35" stiffness="10" damping="5" armature="0.01"/>
-            <joint name="right_hip_y" axis="0 1 0" range="-110 20" stiffness="20" damping="5" armature="0.008"/>
-            <geom name="right_thigh" fromto="0 0 0 0 0.01 -0.34" size="0.06"/>
+            <joint name="right_hip_x" type="hinge" pos="0 0 0" axis="1 0 0" range="-25 5" stiffness="10" damping="5"
+                   armature="0.01"/>
+            <joint name="right_hip_z" type="hinge" pos="0 0 0" axis="0 0 1" range="-60 35" stiffness="10"
+                   damping="5" armature="0.01"/>
+            <joint name="right_hip_y" type="hinge" pos="0 0 0" axis="0 1 0" range="-110 20" stiffness="20"
+                   damping="5" armature="0.008"/>
+            <geom name="right_thigh1" type="capsule" fromto="0 0 0 0 0.01 -0.34" size="0.06"/>
             <body name="right_shin" pos="0 0.01 -0.403">
-              <joint name="right_knee" axis="0 -1 0" pos="0 0 0.02" range="-160 -2" armature="0.006"/>
-              <geom name="right_shin" fromto="0 0 0 0 0 -0.3" size="0.049"/>
+              <joint name="right_knee" type="hinge" pos="0 0 0.02" axis="0 -1 0" range="-160 -2" armature="0.006"/>
+              <geom name="right_shin1" type="capsule" fromto="0 0 0 0 0 -0.3" size="0.049"/>
               <body name="right_foot" pos="0 0 -0.45">
                 <geom name="right_foot" type="sphere" pos="0 0 0.1" size="0.075"/>
               </body>
             </body>
           </body>
           <body name="left_thigh" pos="0 0.1 -0.04">
-            <joint name="left_hip_x" axis="-1 0 0" range="-25 5" stiffness="10" damping="5" armature="0.01"/>
-            <joint name="left_hip_z" axis="0 0 -1" range="-60 35" stiffness="10" damping="5" armature="0.01"/>
-            <joint name="left_hip_y" axis="0 1 0" range="-110 20" stiffness="20" damping="5" armature="0.01"/>
-            <geom name="left_thigh" fromto="0 0 0 0 -0.01 -0.34" size="0.06"/>
+            <joint name="left_hip_x" type="hinge" pos="0 0 0" axis="-1 0 0" range="-25 5" stiffness="10" damping="5"
+                   armature="0.01"/>
+            <joint name="left_hip_z" type="hinge" pos="0 0 0" axis="0 0 -1" range="-60 35" stiffness="10"
+                   damping="5" armature="0.01"/>
+            <!-- Gym's left hip reaches -120 degrees, its right -110. -->
+            <joint name="left_hip_y" type="hinge" pos="0 0 0" axis="0 1 0" range="-120 20" stiffness="20"
+                   damping="5" armature="0.01"/>
+            <geom name="left_thigh1" type="capsule" fromto="0 0 0 0 -0.01 -0.34" size="0.06"/>
             <body name="left_shin" pos="0 -0.01 -0.403">
-              <joint name="left_knee" axis="0 -1 0" pos="0 0 0.02" range="-160 -2" stiffness="1" armature="0.006"/>
-              <geom name="left_shin" fromto="0 0 0 0 0 -0.3" size="0.049"/>
+              <joint name="left_knee" type="hinge" pos="0 0 0.02" axis="0 -1 0" range="-160 -2" stiffness="1"
+                     armature="0.006"/>
+              <geom name="left_shin1" type="capsule" fromto="0 0 0 0 0 -0.3" size="0.049"/>
               <body name="left_foot" pos="0 0 -0.45">
                 <geom name="left_foot" type="sphere" pos="0 0 0.1" size="0.075"/>
               </body>
@@ -54,22 +69,28 @@
         </body>
       </body>
       <body name="right_upper_arm" pos="0 -0.17 0.06">
-        <joint name="right_shoulder1" axis="2 1 1" range="-85 60" stiffness="1" armature="0.0068"/>
-        <joint name="right_shoulder2" axis="0 -1 1" range="-85 60" stiffness="1" armature="0.0051"/>
-        <geom name="right_uarm" fromto="0 0 0 0.16 -0.16 -0.16" size="0.04 0.16"/>
+        <joint name="right_shoulder1" type="hinge" pos="0 0 0" axis="2 1 1" range="-85 60" stiffness="1"
+               armature="0.0068"/>
+        <joint name="right_shoulder2" type="hinge" pos="0 0 0" axis="0 -1 1" range="-85 60" stiffness="1"
+               armature="0.0051"/>
+        <geom name="right_uarm1" type="capsule" fromto="0 0 0 0.16 -0.16 -0.16" size="0.04 0.16"/>
         <body name="right_lower_arm" pos="0.18 -0.18 -0.18">
-          <joint name="right_elbow" axis="0 -1 1" range="-90 50" armature="0.0028"/>
-          <geom name="right_larm" fromto="0.01 0.01 0.01 0.17 0.17 0.17" size="0.031"/>
+          <joint name="right_elbow" type="hinge" pos="0 0 0" axis="0 -1 1" range="-90 50" stiffness="0"
+                 armature="0.0028"/>
+          <geom name="right_larm" type="capsule" fromto="0.01 0.01 0.01 0.17 0.17 0.17" size="0.031"/>
           <geom name="right_hand" type="sphere" pos="0.18 0.18 0.18" size="0.04"/>
         </body>
       </body>
       <body name="left_upper_arm" pos="0 0.17 0.06">
-        <joint name="left_shoulder1" axis="2 -1 1" range="-60 85" stiffness="1" armature="0.0068"/>
-        <joint name="left_shoulder2" axis="0 1 1" range="-60 85" stiffness="1" armature="0.0051"/>
-        <geom name="left_uarm" fromto="0 0 0 0.16 0.16 -0.16" size="0.04 0.16"/>
+        <joint name="left_shoulder1" type="hinge" pos="0 0 0" axis="2 -1 1" range="-60 85" stiffness="1"
+               armature="0.0068"/>
+        <joint name="left_shoulder2" type="hinge" pos="0 0 0" axis="0 1 1" range="-60 85" stiffness="1"
+               armature="0.0051"/>
+        <geom name="left_uarm1" type="capsule" fromto="0 0 0 0.16 0.16 -0.16" size="0.04 0.16"/>
         <body name="left_lower_arm" pos="0.18 0.18 -0.18">
-          <joint name="left_elbow" axis="0 -1 -1" range="-90 50" armature="0.0028"/>
-          <geom name="left_larm" fromto="0.01 -0.01 0.01 0.17 -0.17 0.17" size="0.031"/>
+          <joint name="left_elbow" type="hinge" pos="0 0 0" axis="0 -1 -1" range="-90 50" stiffness="0"
+                 armature="0.0028"/>
+          <geom name="left_larm" type="capsule" fromto="0.01 -0.01 0.01 0.17 -0.17 0.17" size="0.031"/>
           <geom name="left_hand" type="sphere" pos="0.18 -0.18 0.18" size="0.04"/>
         </body>
       </body>

@@ -50,12 +50,14 @@ TEST(HalfCheetahFwdBwd, ObservationIsQposWithoutXThenQvel) {
   ASSERT_EQ(r.obs.size(), 17);
   for (int i = 0; i < 8; ++i) EXPECT_EQ(r.obs[i], env.Data().qpos[i + 1]);
   for (int i = 0; i < 9; ++i) EXPECT_EQ(r.obs[8 + i], env.Data().qvel[i]);
-  EXPECT_DOUBLE_EQ(env.Spec().dt, 0.05);
-  EXPECT_EQ(env.Spec().frame_skip, 5);
+  // Gym's half-cheetah (its constants: half_cheetah_test) at PEARL's frame skip.
+  testing::ExpectSimulation(env, mjINT_EULER, 0.01, 5, 0.05, 1000);
 }
 
+// dt 0.05 s: 10-20 s of simulated time are U{200..400} steps.
 TEST(HalfCheetahFwdBwd, DirectionFlipsOnSchedule) {
   HalfCheetahFwdBwdEnv env;
+  EXPECT_NE(env.Spec().task_process.find("U{200..400} steps (10-20 s"), std::string::npos);
   int n = 0;
   for (uint64_t seed = 0; seed < 2; ++seed) {
     env.Reset(seed);

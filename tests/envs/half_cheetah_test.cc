@@ -18,21 +18,7 @@ namespace m3po::envs {
 namespace {
 
 using testing::CapsuleVolume;
-
-// One limb of Gym's cheetah: its body, capsule half-length, hinge and actuator.
-struct Limb {
-  const char* name;  // Body, joint and actuator share it.
-  double half_length;
-  double range_lo, range_hi;  // rad
-  double stiffness, damping, gear;
-};
-
-const std::vector<Limb> kLimbs = {
-    {"bthigh", 0.145, -0.52, 1.05, 240, 6, 120}, {"bshin", 0.15, -0.785, 0.785, 180, 4.5, 90},
-    {"bfoot", 0.094, -0.4, 0.785, 120, 3, 60},   {"fthigh", 0.133, -1.0, 0.7, 180, 4.5, 120},
-    {"fshin", 0.106, -1.2, 0.87, 120, 3, 60},    {"ffoot", 0.07, -0.5, 0.5, 60, 1.5, 30},
-};
-constexpr double kRadius = 0.046;  // Every capsule.
+using testing::kCheetahRadius;
 
 TEST(HalfCheetah, ModelConstantsAreGyms) {
   HalfCheetahEnv env;
@@ -43,10 +29,8 @@ TEST(HalfCheetah, ModelConstantsAreGyms) {
   // settotalmass = 14 scales the density so the capsules' masses sum to 14 kg:
   // mass_i = 14 * V_i / sum(V). The torso body holds the torso (from x = -0.5
   // to 0.5: half-length 0.5) and the head (0.15).
-  const double torso_volume = CapsuleVolume(kRadius, 0.5) + CapsuleVolume(kRadius, 0.15);
-  double total_volume = torso_volume;
-  for (const Limb& l : kLimbs) total_volume += CapsuleVolume(kRadius, l.half_length);
-  const double density = 14.0 / total_volume;
+  const double torso_volume = CapsuleVolume(kCheetahRadius, 0.5) + CapsuleVolume(kCheetahRadius, 0.15);
+  const double density = 14.0 / testing::CheetahVolume();
   const int torso = mj_name2id(&m, mjOBJ_BODY, "torso");
   ASSERT_GE(torso, 0);
   // The model's masses are MuJoCo's arithmetic of the same formula: equal up to rounding.
@@ -55,27 +39,7 @@ TEST(HalfCheetah, ModelConstantsAreGyms) {
   double total = 0.0;
   for (int b = 0; b < m.nbody; ++b) total += m.body_mass[b];
   EXPECT_NEAR(total, 14.0, 1e-12);
-
-  for (const Limb& l : kLimbs) {
-    SCOPED_TRACE(l.name);
-    const int body = mj_name2id(&m, mjOBJ_BODY, l.name);
-    const int joint = mj_name2id(&m, mjOBJ_JOINT, l.name);
-    const int act = mj_name2id(&m, mjOBJ_ACTUATOR, l.name);
-    ASSERT_GE(body, 0);
-    ASSERT_GE(joint, 0);
-    ASSERT_GE(act, 0);
-    EXPECT_NEAR(m.body_mass[body], density * CapsuleVolume(kRadius, l.half_length), 1e-12);
-    EXPECT_TRUE(m.jnt_limited[joint]);
-    EXPECT_EQ(m.jnt_range[2 * joint], l.range_lo);
-    EXPECT_EQ(m.jnt_range[2 * joint + 1], l.range_hi);
-    EXPECT_EQ(m.jnt_stiffness[joint], l.stiffness);
-    EXPECT_EQ(m.dof_damping[m.jnt_dofadr[joint]], l.damping);
-    EXPECT_EQ(m.dof_armature[m.jnt_dofadr[joint]], 0.1);
-    EXPECT_EQ(m.actuator_gear[6 * act], l.gear);
-    EXPECT_EQ(m.actuator_trnid[2 * act], joint);
-    EXPECT_EQ(m.actuator_ctrlrange[2 * act], -1.0);
-    EXPECT_EQ(m.actuator_ctrlrange[2 * act + 1], 1.0);
-  }
+  testing::ExpectGymCheetahLimbs(m, density);
   for (int g = 0; g < m.ngeom; ++g) EXPECT_EQ(m.geom_friction[3 * g], 0.4);
 }
 
@@ -127,33 +91,23 @@ TEST(HalfCheetah, OneTaskThousandStepsNoTermination) {
 // Gym: qpos = init_qpos + U(-0.1, 0.1), qvel = 0.1 * N(0, 1) (half_cheetah_v4.py: reset_model).
 TEST(HalfCheetah, ResetNoiseIsUniformOnQposGaussianOnQvel) {
   HalfCheetahEnv env;
-  const mjModel& m = env.Model();
-  double max_qpos = 0.0, max_qvel = 0.0, sum_sq = 0.0;
-  int n = 0;
-  for (uint64_t seed = 0; seed < 50; ++seed) {
-    env.Reset(seed);
-    for (int i = 0; i < m.nq; ++i) max_qpos = std::max(max_qpos, std::abs(env.Data().qpos[i] - m.qpos0[i]));
-    for (int i = 0; i < m.nv; ++i, ++n) {
-      max_qvel = std::max(max_qvel, std::abs(env.Data().qvel[i]));
-      sum_sq += env.Data().qvel[i] * env.Data().qvel[i];
-    }
-  }
-  EXPECT_LE(max_qpos, 0.1);
-  EXPECT_GT(max_qpos, 0.09);  // 450 uniform draws reach the edge.
-  EXPECT_GT(max_qvel, 0.1);   // A uniform U(-0.1, 0.1) never would.
+  const testing::NoiseExtent e = testing::ResetNoiseExtent(env, 50, testing::Qpos0(env.Model()));
+  EXPECT_LE(e.max_qpos, 0.1);
+  EXPECT_GT(e.max_qpos, 0.09);  // 450 uniform draws reach the edge.
+  EXPECT_GT(e.max_qvel, 0.1);   // A uniform U(-0.1, 0.1) never would.
   // The standard deviation of 450 N(0, 0.1^2) draws is within 0.1 +- 0.02 (about 6 standard errors).
-  EXPECT_NEAR(std::sqrt(sum_sq / n), 0.1, 0.02);
+  EXPECT_NEAR(e.rms_qvel, 0.1, 0.02);
 }
+
 
 TEST(HalfCheetah, RejectsTaskSwitching) {
   MujocoEnvSettings s = HalfCheetahEnv::DefaultSettings();
-  s.switch_min_steps = 200;
-  s.switch_max_steps = 400;
+  s.switch_clock = SwitchClock::kSimulatedTime;
   try {
     HalfCheetahEnv env(s);
     FAIL() << "no throw";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("switch_min_steps"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("switch_clock"), std::string::npos) << e.what();
   }
 }
 

@@ -46,27 +46,16 @@ TEST(Hopper, ModelConstantsAreGyms) {
 
   // Density 1000 (MuJoCo's default) times the capsule volume; half-lengths are
   // half of each fromto's length: torso 1.45 - 1.05, thigh 1.05 - 0.6, leg 0.6 - 0.1, foot 0.26 + 0.13.
-  struct Part {
-    const char* body;
-    double radius, half_length, by_hand;  // by_hand: the mass computed on paper (docs/envs.md).
-    double friction;
-  };
-  const std::vector<Part> parts = {
+  const std::vector<testing::CapsuleBody> parts = {
       {"torso", 0.05, 0.2, 3.6652, 0.9},
       {"thigh", 0.05, 0.225, 4.0579, 0.9},
       {"leg", 0.04, 0.25, 2.7814, 0.9},
       {"foot", 0.06, 0.195, 5.3156, 2.0},
   };
-  for (const Part& p : parts) {
+  testing::ExpectCapsuleBodies(m, parts);
+  for (const testing::CapsuleBody& p : parts) {
     SCOPED_TRACE(p.body);
-    const int b = mj_name2id(&m, mjOBJ_BODY, p.body);
-    ASSERT_GE(b, 0);
-    // MuJoCo's arithmetic of the same formula: equal up to rounding.
-    EXPECT_NEAR(m.body_mass[b], 1000.0 * CapsuleVolume(p.radius, p.half_length), 1e-12);
-    EXPECT_NEAR(m.body_mass[b], p.by_hand, 1e-4);
-    ASSERT_EQ(m.body_geomnum[b], 1);
-    const int g = m.body_geomadr[b];
-    EXPECT_EQ(m.geom_friction[3 * g], p.friction);
+    const int g = m.body_geomadr[mj_name2id(&m, mjOBJ_BODY, p.body)];
     EXPECT_EQ(m.geom_condim[g], 1);
     EXPECT_EQ(m.geom_margin[g], 0.001);
   }
@@ -245,21 +234,10 @@ TEST(Hopper, ObservationRuleIsGymsOnTheObservation) {
 // Gym: qpos = init_qpos + U(-5e-3, 5e-3), qvel = U(-5e-3, 5e-3) (hopper_v4.py: reset_model).
 TEST(Hopper, ResetNoiseIsUniformOnBoth) {
   HopperEnv env;
-  const mjModel& m = env.Model();
-  double max_qpos = 0.0, max_qvel = 0.0;
-  for (uint64_t seed = 0; seed < 50; ++seed) {
-    const Eigen::VectorXd o = env.Reset(seed);
-    EXPECT_FALSE(env.IsTerminal(o));
-    for (int i = 0; i < m.nq; ++i) max_qpos = std::max(max_qpos, std::abs(env.Data().qpos[i] - m.qpos0[i]));
-    for (int i = 0; i < m.nv; ++i) max_qvel = std::max(max_qvel, std::abs(env.Data().qvel[i]));
-  }
-  // 300 uniform draws each: all inside the bound and some near it (a Gaussian of
-  // scale 5e-3 would leave it; one of scale 5e-4 would not come near).
-  EXPECT_LE(max_qpos, 5e-3);
-  EXPECT_LE(max_qvel, 5e-3);
-  EXPECT_GT(max_qpos, 4.5e-3);
-  EXPECT_GT(max_qvel, 4.5e-3);
+  for (uint64_t seed = 0; seed < 50; ++seed) EXPECT_FALSE(env.IsTerminal(env.Reset(seed)));
+  testing::ExpectUniformResetNoise(env, 50, 5e-3);  // 300 draws each.
 }
+
 
 }  // namespace
 }  // namespace m3po::envs
