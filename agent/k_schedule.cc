@@ -142,7 +142,27 @@ std::string KSchedule::ToString() const {
   return "";
 }
 
-KDecision KSchedule::At(int epoch, const ScheduleEstimates* est, int previous_k) const {
+bool KSchedule::Ready(const Estimates& e) const {
+  if (!NeedsEstimates()) return true;
+  // eps_m' is asked for by every kind: the per-depth errors are measured on its fresh data.
+  if (!std::isfinite(e.eps_pi) || !std::isfinite(e.eps_m_prime)) return false;
+  if (theorem_ == bounds::Theorem::kT7 && !(std::isfinite(e.eps_r) && std::isfinite(e.r_max))) return false;
+  if (depth_aware_) {
+    if (static_cast<int>(e.eps_m_prime_by_depth.size()) < k_max_) return false;
+    for (double v : e.eps_m_prime_by_depth)
+      if (!std::isfinite(v)) return false;
+  }
+  return true;
+}
+
+KDecision KSchedule::Decide(int epoch, const Estimates& est, double gamma, int previous_k) const {
+  if (Ready(est)) return At(epoch, &est, gamma, previous_k);
+  KDecision d;
+  d.k = std::clamp(previous_k, 1, MaxK());
+  return d;
+}
+
+KDecision KSchedule::At(int epoch, const Estimates* est, double gamma, int previous_k) const {
   if (epoch < 0) throw std::invalid_argument("KSchedule::At: epoch must be >= 0");
   KDecision d;
   const double e = epoch;
@@ -180,7 +200,7 @@ KDecision KSchedule::At(int epoch, const ScheduleEstimates* est, int previous_k)
                                       std::to_string(k_max_) + ", got " +
                                       std::to_string(est->eps_m_prime_by_depth.size()));
         bounds::DepthAwareInputs in;
-        in.gamma = est->gamma;
+        in.gamma = gamma;
         in.eps_pi = est->eps_pi;
         in.eps_m_prime_by_depth.assign(est->eps_m_prime_by_depth.begin(),
                                        est->eps_m_prime_by_depth.begin() + k_max_);
@@ -190,7 +210,7 @@ KDecision KSchedule::At(int epoch, const ScheduleEstimates* est, int previous_k)
         break;
       }
       bounds::BoundInputs in;
-      in.gamma = est->gamma;
+      in.gamma = gamma;
       need(est->eps_m_prime, "eps_m_prime");
       in.eps_pi = est->eps_pi;
       in.eps_m_prime = est->eps_m_prime;

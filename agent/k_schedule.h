@@ -7,23 +7,10 @@
 #include <string>
 #include <vector>
 
+#include "agent/estimates.h"
 #include "bounds/theorems.h"
 
 namespace m3po::agent {
-
-// The latest error estimates, for the bound-guided schedule (issue 8). A
-// value that was not measured is NaN.
-struct ScheduleEstimates {
-  double eps_m = std::numeric_limits<double>::quiet_NaN();
-  double eps_pi = std::numeric_limits<double>::quiet_NaN();
-  double eps_m_prime = std::numeric_limits<double>::quiet_NaN();
-  double eps_r = std::numeric_limits<double>::quiet_NaN();
-  double r_max = std::numeric_limits<double>::quiet_NaN();
-  // E_j, j = 1.. (index j - 1): the model's j-step open-loop error on the
-  // current policy's data (bounds::DepthErrorKind::kCumulative).
-  std::vector<double> eps_m_prime_by_depth;
-  double gamma = 0.99;
-};
 
 // What an epoch uses.
 struct KDecision {
@@ -64,11 +51,18 @@ class KSchedule {
   std::string ToString() const;
 
   // k and D_mix weight at epoch e >= 0. The bound schedule needs est with
-  // finite eps_pi and eps_m_prime (and eps_r, r_max for theorem 7; kmax
-  // finite per-depth errors for theorem=depth), else it
+  // the estimates Ready checks (gamma is the discount of its bound), else it
   // throws std::invalid_argument naming the missing estimate; it re-chooses
   // when e % every == 0 and otherwise returns previous_k.
-  KDecision At(int epoch, const ScheduleEstimates* est = nullptr, int previous_k = 1) const;
+  KDecision At(int epoch, const Estimates* est = nullptr, double gamma = kNotMeasured, int previous_k = 1) const;
+  // Whether est holds what At needs: finite eps_pi and eps_m_prime (and eps_r,
+  // r_max for theorem 7; at least kmax per-depth errors, all finite, for theorem=depth).
+  // Always true for the schedules that need no estimates.
+  bool Ready(const Estimates& est) const;
+  // The trainer's choice: At when Ready, else the previous k (clamped to
+  // [1, MaxK()]) with weight 1 (before the first estimates, and whenever an
+  // estimate is nan); the trainer starts at k = 1.
+  KDecision Decide(int epoch, const Estimates& est, double gamma, int previous_k) const;
 
  private:
   Kind kind_ = Kind::kFixed;

@@ -45,17 +45,18 @@ std::string ProgressLog::Header() {
 }
 
 std::string ProgressLog::Format(const ProgressRow& r) {
+  const Estimates& e = r.estimates;
   std::string s;
   s += std::to_string(r.samples) + "," + std::to_string(r.epoch) + "," + F(r.return_mean) + "," +
-       F(r.return_std) + "," + F(r.eps_m) + "," + F(r.eps_pi) + "," + F(r.eps_m_prime) + "," + F(r.slope) +
+       F(r.return_std) + "," + F(e.eps_m) + "," + F(e.eps_pi) + "," + F(e.eps_m_prime) + "," + F(e.slope) +
        "," + std::to_string(r.k) + "," + std::to_string(r.seed) + "," + S(r.algo) + "," + S(r.env) + ",";
   s += F(r.wall_time) + "," + F(r.model_train_loss) + "," + F(r.model_holdout_loss) + "," + F(r.q_loss) + "," +
        F(r.policy_loss) + "," + F(r.alpha) + "," + F(r.model_weight) + "," + std::to_string(r.model_samples) +
        "," + std::to_string(r.nan_events) + ",";
-  s += F(r.eps_m_std_error) + "," + F(r.eps_m_nll) + "," + F(r.eps_pi_tv_mean) + "," + F(r.eps_pi_kl) + "," +
-       F(r.eps_pi_kl_std_error) + "," + F(r.eps_m_prime_std_error) + "," + F(r.eps_m_prime_nll) + "," +
-       F(r.slope_std_error) + "," + F(r.eps_r) + "," + F(r.r_max) + ",";
-  for (size_t j = 0; j < r.eps_m_prime_by_depth.size(); ++j) s += (j ? ";" : "") + F(r.eps_m_prime_by_depth[j]);
+  s += F(e.eps_m_std_error) + "," + F(e.eps_m_nll) + "," + F(e.eps_pi_tv_mean) + "," + F(e.eps_pi_kl) + "," +
+       F(e.eps_pi_kl_std_error) + "," + F(e.eps_m_prime_std_error) + "," + F(e.eps_m_prime_nll) + "," +
+       F(e.slope_std_error) + "," + F(e.eps_r) + "," + F(e.r_max) + ",";
+  for (size_t j = 0; j < e.eps_m_prime_by_depth.size(); ++j) s += (j ? ";" : "") + F(e.eps_m_prime_by_depth[j]);
   return s;
 }
 

@@ -7,23 +7,20 @@
 #include <vector>
 
 #include "agent/data/binary_io.h"
+#include "agent/estimates.h"
 
 namespace m3po::agent {
 
-inline constexpr double kNotMeasured = std::numeric_limits<double>::quiet_NaN();
-
-// One evaluation. The first twelve fields are docs/logs.md's required
-// columns, in order; the rest are the trainer's extra columns (documented
-// there too). Unmeasured floats stay NaN and are written as `nan`.
+// One evaluation. The first twelve columns are docs/logs.md's required ones,
+// in order (samples, epoch, return_mean, return_std, eps_m, eps_pi,
+// eps_m_prime, slope, k, seed, algo, env); the rest are the trainer's extra
+// columns (documented there too). The eps columns come from `estimates`.
+// Unmeasured floats stay NaN and are written as `nan`.
 struct ProgressRow {
   long samples = 0;
   int epoch = 0;
   double return_mean = kNotMeasured;
   double return_std = kNotMeasured;
-  double eps_m = kNotMeasured;
-  double eps_pi = kNotMeasured;
-  double eps_m_prime = kNotMeasured;
-  double slope = kNotMeasured;
   int k = 1;
   unsigned long seed = 0;
   std::string algo;
@@ -38,18 +35,8 @@ struct ProgressRow {
   double model_weight = kNotMeasured;   // E_k[k=1] of Eq. 38 (D_model weight in D_mix).
   long model_samples = 0;               // Size of D_model.
   long nan_events = 0;                  // Non-finite updates skipped so far.
-  // Estimator extras (docs/logs.md, "Estimator columns"); nan for pearl.
-  double eps_m_std_error = kNotMeasured;
-  double eps_m_nll = kNotMeasured;
-  double eps_pi_tv_mean = kNotMeasured;
-  double eps_pi_kl = kNotMeasured;
-  double eps_pi_kl_std_error = kNotMeasured;
-  double eps_m_prime_std_error = kNotMeasured;
-  double eps_m_prime_nll = kNotMeasured;
-  double slope_std_error = kNotMeasured;
-  double eps_r = kNotMeasured;
-  double r_max = kNotMeasured;
-  std::vector<double> eps_m_prime_by_depth;  // E_1..E_kmax, written `;`-separated in one column.
+  // The latest estimates (docs/logs.md, "Estimator columns"); nan where not measured.
+  Estimates estimates;
 };
 
 class ProgressLog {

@@ -19,22 +19,18 @@
 #include <string>
 #include <vector>
 
-#include "agent/policy/behaviour_cloning.h"
 #include "agent/data/branch_store.h"
 #include "agent/branched_rollout.h"
 #include "agent/depth_probe.h"
 #include "agent/data/episode_store.h"
 #include "agent/k_schedule.h"
+#include "agent/live_estimator.h"
 #include "agent/model/rollout_model.h"
 #include "agent/policy_evaluation.h"
 #include "agent/progress_log.h"
 #include "agent/policy/sac.h"
 #include "agent/trainer_settings.h"
 #include "envs/env.h"
-#include "estimators/model_error.h"
-#include "estimators/policy_shift.h"
-#include "estimators/reward_error.h"
-#include "estimators/slope.h"
 
 namespace m3po::agent {
 
@@ -49,45 +45,10 @@ struct EpochTimes {
   double checkpoint = 0;
 };
 
-// The live estimates of issue 8, computed at the end of every epoch for m3po
-// and m2po (docs/trainer.md, "Estimates"). Fixed settings, not on the command line.
-struct EstimateSettings {
-  int bc_steps = 200;           // Behaviour-cloning updates of pi_D per epoch (warm-started), >= 1.
-  int bc_batch_size = 256;      // D_env rows per pi_D update, >= 1.
-  int policy_histories = 512;   // D_env windows sampled for eps_pi, >= 2.
-  int model_rows = 512;         // D_env rows sampled for eps_m; most recent fresh rows kept for eps_m', >= 2.
-  int min_fresh_rows = 10;      // eps_m' is nan with fewer untrained-on rows, >= 2.
-  estimators::PolicyShiftSettings policy_shift;  // quantile 0.95, 128 MC draws.
-  estimators::ModelErrorSettings model_error;    // resolution 0.1, 64 MC draws.
-  estimators::RewardErrorSettings reward_error;
-  estimators::RMaxSettings r_max;                // 10% relative margin.
-  estimators::SlopeWindowSettings slope;         // last 20 epochs, OLS.
-  DepthProbeSettings depth;                      // 128 starts, depths 1..10 (more if the schedule needs).
-  void Validate() const;
-};
-
-// The latest estimates (nan until measured; always nan for pearl).
-struct LiveEstimates {
-  double eps_m = kNotMeasured, eps_m_std_error = kNotMeasured, eps_m_nll = kNotMeasured;
-  double eps_pi = kNotMeasured, eps_pi_tv_mean = kNotMeasured, eps_pi_kl = kNotMeasured,
-         eps_pi_kl_std_error = kNotMeasured;
-  double eps_m_prime = kNotMeasured, eps_m_prime_std_error = kNotMeasured, eps_m_prime_nll = kNotMeasured;
-  double slope = kNotMeasured, slope_std_error = kNotMeasured;
-  double eps_r = kNotMeasured, r_max = kNotMeasured;
-  std::vector<double> eps_m_prime_by_depth;  // E_j, j = 1..; empty until measured.
-};
-
 // Whether D_env's step `step` (insertion order) is one of the eps_m rows no
 // model fit uses: a fixed hash of the index below `share`, so the split needs
 // no generator, never changes as D_env grows, and survives resumes.
 bool IsEpsMHoldout(long step, double share);
-
-// The k of the next epoch: schedule.At for every schedule; for bound, on the
-// latest estimates (eps_pi, eps_m', and eps_r, r_max for Theorem 7) with the
-// trainer's gamma. While one of them is nan (before the first estimates) the
-// previous k stands, clamped to [1, kmax]; the trainer starts at k = 1.
-KDecision DecideK(const KSchedule& schedule, int epoch, const LiveEstimates& estimates, double gamma,
-                  int previous_k);
 
 // Extension points for instrumentation and fault-injection tests; none by
 // default. Not saved in checkpoints: set them again after Resume.
@@ -120,7 +81,8 @@ class Trainer {
   const EpisodeStore& d_env() const { return d_env_; }
   const BranchStore& d_model() const { return d_model_; }
   const EpochTimes& last_epoch_times() const { return times_; }
-  const LiveEstimates& estimates() const { return estimates_; }
+  // The latest estimates (all nan for the algorithms without a model).
+  const Estimates& estimates() const { return estimator_ ? estimator_->latest() : no_estimates_; }
   Sac& sac() { return *sac_; }
   std::string CheckpointPath() const { return dir_ + "/checkpoint.bin"; }
 
@@ -134,10 +96,11 @@ class Trainer {
   void Rollouts(int count_steps);
   void PolicyUpdates(int count);
   void Evaluate();
-  void Estimate();
   KDecision Decide() const;
   void SaveCheckpoint();
   void LoadCheckpoint();
+  template <typename Archive>
+  void VisitState(Archive& a);
   void Event(const std::string& what);
   bool UsesModel() const;
   bool UsesHistory() const;  // A context encoder or the meta-model reads windows.
@@ -155,10 +118,8 @@ class Trainer {
   std::unique_ptr<PolicyEvaluator> evaluator_;
   ProgressLog log_;
   std::mt19937_64 rng_;           // The training stream: actions, samples, rollouts, updates.
-  std::mt19937_64 estimate_rng_;  // The estimators' own stream: measuring never changes training.
-  EstimateSettings est_settings_;
-  std::unique_ptr<BehaviourCloning> pi_d_;  // Null for pearl.
-  estimators::SlopeWindow slope_window_;
+  std::unique_ptr<LiveEstimator> estimator_;  // Null for the algorithms without a model.
+  Estimates no_estimates_;
 
   // Loop state (all checkpointed).
   int epoch_ = 0;
@@ -175,9 +136,6 @@ class Trainer {
   int consecutive_failures_ = 0;
   double wall_offset_ = 0;  // Seconds of earlier sessions of this run.
   std::string last_good_sac_, last_good_model_;
-  bool pi_d_fitted_ = false;
-  LiveEstimates estimates_;
-  std::vector<double> slope_points_;  // (eps_pi, eps_m', std error) triples fed to slope_window_.
   // D_env steps the model fits on / eps_m is measured on: derived from D_env (rebuilt after a
   // resume), extended to its new steps by ExtendEpsMSplit before each use.
   std::vector<long> fit_steps_, holdout_steps_;
@@ -188,7 +146,7 @@ class Trainer {
   HistoryWindows act_window_;
   Eigen::MatrixXf act_obs_, act_action_;
   Eigen::VectorXd env_action_;
-  TransitionBatch batch_, est_batch_;
+  TransitionBatch batch_;
   std::vector<StepIndex> env_rows_;    // a policy batch's rows drawn from D_env,
   std::vector<BranchStep> model_rows_;  // and from D_model.
   TrainerHooks hooks_;

@@ -47,14 +47,14 @@ TEST(KScheduleTest, M3poHDecaysModelWeightFromOneToZero) {
 
 TEST(KScheduleTest, BoundPicksOneWhenModelErrorExceedsPolicyShift) {
   const KSchedule s = KSchedule::Parse("bound:theorem=3,form=published,kmax=20");
-  ScheduleEstimates est;
-  est.gamma = 0.9;
+  Estimates est;
+  const double gamma = 0.9;
   est.eps_m_prime = 0.3;
   est.eps_pi = 0.1;
-  EXPECT_EQ(s.At(0, &est).k, 1);
+  EXPECT_EQ(s.At(0, &est, gamma).k, 1);
   est.eps_m_prime = 0.01;  // Model better than the policy shift: longer branches.
   est.eps_pi = 0.3;
-  EXPECT_GT(s.At(0, &est).k, 1);
+  EXPECT_GT(s.At(0, &est, gamma).k, 1);
 }
 
 // Per-depth errors that are small for short branches and grow fast beyond
@@ -63,13 +63,13 @@ TEST(KScheduleTest, BoundPicksOneWhenModelErrorExceedsPolicyShift) {
 TEST(KScheduleTest, DepthAwareBoundFindsTheInteriorArgmin) {
   const KSchedule s = KSchedule::Parse("bound:theorem=depth,form=tight,kmax=10");
   EXPECT_TRUE(s.depth_aware());
-  ScheduleEstimates est;
-  est.gamma = 0.9;
+  Estimates est;
+  const double gamma = 0.9;
   est.eps_pi = 0.05;
   est.eps_m_prime = 0.05;
   for (int j = 1; j <= 10; ++j) est.eps_m_prime_by_depth.push_back(j <= 4 ? 0.01 * j : 0.04 + 0.12 * (j - 4));
   bounds::DepthAwareInputs in;
-  in.gamma = est.gamma;
+  in.gamma = gamma;
   in.eps_pi = est.eps_pi;
   in.eps_m_prime_by_depth = est.eps_m_prime_by_depth;
   in.kind = bounds::DepthErrorKind::kCumulative;
@@ -82,17 +82,17 @@ TEST(KScheduleTest, DepthAwareBoundFindsTheInteriorArgmin) {
   }
   ASSERT_GT(best_k, 1);
   ASSERT_LT(best_k, 10);
-  EXPECT_EQ(s.At(0, &est).k, best_k);
+  EXPECT_EQ(s.At(0, &est, gamma).k, best_k);
   // Model error compounding faster per depth than the policy shift: k = 1.
   for (int j = 1; j <= 10; ++j) est.eps_m_prime_by_depth[j - 1] = std::min(1.0, 0.3 * j);
-  EXPECT_EQ(s.At(0, &est).k, 1);
+  EXPECT_EQ(s.At(0, &est, gamma).k, 1);
   // A flat cumulative error (no compounding) makes longer branches cheaper: k = kmax.
   est.eps_m_prime_by_depth.assign(10, 0.5);
-  EXPECT_EQ(s.At(0, &est).k, 10);
+  EXPECT_EQ(s.At(0, &est, gamma).k, 10);
   // Too few depths for kmax is an error naming the estimate.
   est.eps_m_prime_by_depth.resize(3);
   try {
-    s.At(0, &est);
+    s.At(0, &est, gamma);
     FAIL() << "expected a throw";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("eps_m_prime_by_depth"), std::string::npos) << e.what();
@@ -102,15 +102,15 @@ TEST(KScheduleTest, DepthAwareBoundFindsTheInteriorArgmin) {
 TEST(KScheduleTest, BoundNeedsEstimatesAndKeepsKBetweenChoices) {
   const KSchedule s = KSchedule::Parse("bound:every=5,kmax=10");
   EXPECT_THROW(s.At(0), std::invalid_argument);
-  ScheduleEstimates missing;
+  Estimates missing;
   try {
-    s.At(0, &missing);
+    s.At(0, &missing, 0.9);
     FAIL() << "expected a throw";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("not available"), std::string::npos) << e.what();
   }
-  EXPECT_EQ(s.At(3, nullptr, 7).k, 7);   // Not a choice epoch: keeps the previous k.
-  EXPECT_EQ(s.At(3, nullptr, 70).k, 10); // Clamped to kmax.
+  EXPECT_EQ(s.At(3, nullptr, 0.9, 7).k, 7);   // Not a choice epoch: keeps the previous k.
+  EXPECT_EQ(s.At(3, nullptr, 0.9, 70).k, 10); // Clamped to kmax.
 }
 
 TEST(KScheduleTest, ToStringRoundTrips) {

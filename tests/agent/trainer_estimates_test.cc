@@ -57,36 +57,36 @@ TrainerSettings Short(const std::string& algo) {
   return s;
 }
 
-TEST(DecideKTest, BoundPicksOneWhenTheModelIsWorseThanThePolicyShift) {
+TEST(KScheduleDecideTest, BoundPicksOneWhenTheModelIsWorseThanThePolicyShift) {
   const KSchedule s = KSchedule::Parse("bound:kmax=10");
-  LiveEstimates e;
-  EXPECT_EQ(DecideK(s, 0, e, 0.99, 1).k, 1);  // No estimates yet: k = 1.
+  Estimates e;
+  EXPECT_EQ(s.Decide(0, e, 0.99, 1).k, 1);  // No estimates yet: k = 1.
   e.eps_pi = 0.1;
   e.eps_m_prime = 0.3;
-  EXPECT_EQ(DecideK(s, 1, e, 0.99, 4).k, 1);
+  EXPECT_EQ(s.Decide(1, e, 0.99, 4).k, 1);
   e.eps_pi = 0.3;
   e.eps_m_prime = 0.01;
-  EXPECT_GT(DecideK(s, 1, e, 0.99, 1).k, 1);
+  EXPECT_GT(s.Decide(1, e, 0.99, 1).k, 1);
   e.eps_m_prime = std::nan("");  // A missing estimate keeps the previous k.
-  EXPECT_EQ(DecideK(s, 2, e, 0.99, 6).k, 6);
+  EXPECT_EQ(s.Decide(2, e, 0.99, 6).k, 6);
 }
 
-TEST(DecideKTest, Theorem7NeedsRewardErrorAndRMax) {
+TEST(KScheduleDecideTest, Theorem7NeedsRewardErrorAndRMax) {
   const KSchedule s = KSchedule::Parse("bound:theorem=7,kmax=10");
-  LiveEstimates e;
+  Estimates e;
   e.eps_pi = 0.3;
   e.eps_m_prime = 0.01;
-  EXPECT_EQ(DecideK(s, 1, e, 0.9, 1).k, 1);  // eps_r, r_max missing.
+  EXPECT_EQ(s.Decide(1, e, 0.9, 1).k, 1);  // eps_r, r_max missing.
   e.eps_r = 0.0;
   e.r_max = 1.0;
-  EXPECT_NO_THROW(DecideK(s, 1, e, 0.9, 1));  // All four present: ChooseK runs.
-  EXPECT_EQ(DecideK(KSchedule::Parse("fixed:3"), 0, e, 0.9, 1).k, 3);
+  EXPECT_NO_THROW(s.Decide(1, e, 0.9, 1));  // All four present: ChooseK runs.
+  EXPECT_EQ(KSchedule::Parse("fixed:3").Decide(0, e, 0.9, 1).k, 3);
 }
 
 // Two epochs of a short M3PO run with a bound schedule: the estimates after
-// epoch 0, the k that DecideK makes of them for epoch 1, and progress.csv.
+// epoch 0, the k that KSchedule::Decide makes of them for epoch 1, and progress.csv.
 struct BoundRun {
-  LiveEstimates estimates;
+  Estimates estimates;
   int want_k = 0;
   std::map<std::string, std::vector<std::string>> cols;
 };
@@ -99,7 +99,7 @@ BoundRun RunWithBound(const std::string& schedule, const std::string& name) {
   t.Run(nullptr, 1);
   BoundRun r;
   r.estimates = t.estimates();
-  r.want_k = DecideK(KSchedule::Parse(schedule), 1, r.estimates, s.gamma, 1).k;
+  r.want_k = KSchedule::Parse(schedule).Decide(1, r.estimates, s.gamma, 1).k;
   t.Run(nullptr);
   r.cols = Columns(d + "/progress.csv");
   return r;
@@ -107,7 +107,7 @@ BoundRun RunWithBound(const std::string& schedule, const std::string& name) {
 
 TEST(TrainerEstimatesTest, ShortM3poRunLogsEstimatesAndTheBoundK) {
   BoundRun run = RunWithBound("bound:kmax=5", "m3po");
-  const LiveEstimates& e = run.estimates;
+  const Estimates& e = run.estimates;
   auto& cols = run.cols;
   for (double v : {e.eps_m, e.eps_pi, e.eps_m_prime}) {
     EXPECT_TRUE(std::isfinite(v));
@@ -132,7 +132,7 @@ TEST(TrainerEstimatesTest, ShortM3poRunLogsEstimatesAndTheBoundK) {
 
 TEST(TrainerEstimatesTest, DepthAwareRunLogsThePerDepthErrorsAndChoosesKFromThem) {
   BoundRun run = RunWithBound("bound:theorem=depth,kmax=4", "depth");
-  const LiveEstimates& e = run.estimates;
+  const Estimates& e = run.estimates;
   auto& cols = run.cols;
   ASSERT_EQ(e.eps_m_prime_by_depth.size(), 10u);  // EstimateSettings' depths (>= the schedule's kmax).
   for (double v : e.eps_m_prime_by_depth) {
@@ -161,8 +161,8 @@ TEST(TrainerEstimatesTest, EpsResolutionSetsTheSmoothingOfEveryModelError) {
     return t.estimates();
   };
   for (int per_std : {0, 1}) {
-    const LiveEstimates coarse = measure(1e4, per_std, "coarse"), fine = measure(1e-5, per_std, "fine");
-    const LiveEstimates mid = measure(0.1, per_std, "mid");
+    const Estimates coarse = measure(1e4, per_std, "coarse"), fine = measure(1e-5, per_std, "fine");
+    const Estimates mid = measure(0.1, per_std, "mid");
     EXPECT_LT(coarse.eps_m, 1e-3) << per_std;
     EXPECT_LT(coarse.eps_m_prime, 1e-3) << per_std;
     EXPECT_GT(fine.eps_m, 0.999) << per_std;

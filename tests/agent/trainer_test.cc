@@ -172,6 +172,34 @@ TEST(TrainerTest, CorruptCheckpointIsAnErrorNamingTheFile) {
   }
 }
 
+// One flipped byte anywhere (settings text, loop counters, stores, networks,
+// progress rows) or one appended byte is refused: the whole file carries a
+// checksum (agent/checkpoint.h), so nothing resumes with a field silently wrong.
+TEST(TrainerTest, AFlippedOrAppendedByteIsRefusedByTheChecksum) {
+  TrainerSettings s = Tiny("m3po");
+  s.epochs = 1;
+  const std::string d = TempDir("checksum");
+  Trainer(s, d).Run(nullptr);
+  const std::string good = m3po::testing::ReadFile(d + "/checkpoint.bin");
+  const auto expect_refused = [&](const std::string& bytes, const std::string& what) {
+    std::ofstream(d + "/checkpoint.bin", std::ios::binary | std::ios::trunc) << bytes;
+    try {
+      Trainer::Resume(d);
+      ADD_FAILURE() << what << ": expected an error";
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find("checksum mismatch"), std::string::npos) << what << ": " << e.what();
+    }
+  };
+  for (size_t at : {size_t{40}, good.size() / 3, good.size() / 2, good.size() - 20}) {
+    std::string bad = good;
+    bad[at] = static_cast<char>(bad[at] ^ 0x10);
+    expect_refused(bad, "byte " + std::to_string(at) + " flipped");
+  }
+  expect_refused(good + "x", "a byte appended");
+  std::ofstream(d + "/checkpoint.bin", std::ios::binary | std::ios::trunc) << good;
+  EXPECT_EQ(Trainer::Resume(d)->epoch(), 1);  // The intact file still resumes.
+}
+
 // Issue 7's NaN guard, exercised by writing NaN into the rewards of chosen
 // policy batches (TrainerHooks): the update is skipped and logged, training
 // goes on; max_nan_failures in a row end the run with a message naming

@@ -1,0 +1,227 @@
+#include "agent/live_estimator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "agent/model/dynamics_model.h"
+#include "estimators/ensemble_error.h"
+
+namespace m3po::agent {
+namespace {
+
+// Ensemble error (Definition 1 with the elites' uniform mixture as p_theta,
+// ensemble_error.h) of `model` on the rows of b, target (r, o' - o) in env
+// units; *eps_r: mean |r - r_theta| with r_theta the mixture's mean reward.
+estimators::ModelErrorEstimate ModelErrorOn(DynamicsModel& model, const TransitionBatch& b,
+                                            const estimators::ModelErrorSettings& settings,
+                                            const estimators::RewardErrorSettings& reward_settings,
+                                            std::mt19937_64& rng, double* eps_r) {
+  const int n = b.rows(), obs_dim = static_cast<int>(b.obs.cols());
+  Eigen::MatrixXd target(n, 1 + obs_dim);
+  target.col(0) = b.reward.cast<double>();
+  target.rightCols(obs_dim) = (b.next_obs - b.obs).cast<double>();
+  std::vector<Eigen::MatrixXd> means, log_stds;
+  Eigen::MatrixXf mean, log_std;
+  Eigen::VectorXd r_pred = Eigen::VectorXd::Zero(n);
+  for (int e : model.elites()) {
+    model.PredictMember(e, b.window, b.obs, b.action, &mean, &log_std);
+    means.push_back(mean.cast<double>());
+    log_stds.push_back(log_std.cast<double>());
+    r_pred += means.back().col(0);
+  }
+  r_pred /= static_cast<double>(means.size());
+  *eps_r = estimators::EstimateRewardError(target.col(0), r_pred, reward_settings).abs_error.mean;
+  return estimators::EstimateEnsembleModelError(means, log_stds, target, settings, rng);
+}
+
+// Standard deviation of each model output (r, o' - o) over D_env, floored at
+// 1e-6 so that a constant output does not give a zero resolution.
+Eigen::VectorXd OutputStd(const EpisodeStore& d) {
+  const int od = d.obs_dim();
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(1 + od), sq = sum, y(1 + od);
+  for (long i = 0; i < d.NumSteps(); ++i) {
+    const StepIndex s = d.StepAt(i);
+    y(0) = d.Reward(s.episode, s.t);
+    y.tail(od) = (d.NextObservation(s.episode, s.t) - d.Observation(s.episode, s.t)).cast<double>();
+    sum += y;
+    sq += y.cwiseProduct(y);
+  }
+  const double n = static_cast<double>(std::max<long>(d.NumSteps(), 1));
+  const Eigen::VectorXd mean = sum / n;
+  return (sq / n - mean.cwiseProduct(mean)).cwiseMax(0.0).cwiseSqrt().cwiseMax(1e-6);
+}
+
+
+BehaviourCloningSettings PiDSettings(const MetaPolicySettings& policy, const TrainerSettings& s,
+                                     const EstimateSettings& es) {
+  BehaviourCloningSettings bc;
+  bc.policy = policy;  // pi_phi's architecture (Figure 12).
+  bc.learning_rate = s.policy_lr;
+  bc.kl_weight = s.kl_weight;
+  bc.batch_size = es.bc_batch_size;
+  return bc;
+}
+
+const EstimateSettings& Checked(const EstimateSettings& es) {
+  es.Validate();
+  return es;
+}
+
+}  // namespace
+
+void EstimateSettings::Validate() const {
+  const auto need = [](bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument(std::string("EstimateSettings: ") + what);
+  };
+  need(bc_steps >= 1, "bc_steps must be >= 1");
+  need(bc_batch_size >= 1, "bc_batch_size must be >= 1");
+  need(policy_histories >= 2, "policy_histories must be >= 2");
+  need(model_rows >= 2, "model_rows must be >= 2");
+  need(min_fresh_rows >= 2, "min_fresh_rows must be >= 2");
+  policy_shift.Validate();
+  model_error.Validate();
+  reward_error.Validate();
+  r_max.Validate();
+  slope.Validate();
+  depth.Validate();
+}
+
+LiveEstimator::LiveEstimator(const WindowLayout& layout, const Eigen::VectorXd& action_low,
+                             const Eigen::VectorXd& action_high, const MetaPolicySettings& policy,
+                             const TrainerSettings& settings, std::uint64_t pi_d_seed, std::uint64_t seed)
+    : settings_(settings),
+      layout_(layout),
+      rng_(seed),
+      pi_d_(layout, action_low, action_high, PiDSettings(policy, settings, Checked(est_settings_)), pi_d_seed),
+      slope_window_(est_settings_.slope) {}
+
+// The estimates, drawing only from rng_, the estimators' own stream, so that
+// measuring never changes the training run (resumes stay identical):
+//   pi_D   bc_steps warm-started behaviour-cloning updates on D_env (all of it: pi_D's data);
+//   eps_pi TV (Definition 2) between pi_phi and pi_D on policy_histories sampled D_env windows,
+//          quantile over histories (the max of Definition 2); KL(pi_D || pi_phi) mean logged too;
+//   eps_m' the model's smoothed TV (model_error.h) on the D_env rows added since its last fit
+//          (current policy, not trained on); nan with fewer than min_fresh_rows;
+//   eps_m  the same on model_rows uniform samples of the eps_m_holdout rows of D_env (pi_D's
+//          data), which no fit ever uses (IsEpsMHoldout);
+//   eps_r  mean |r - r_theta| on the eps_m rows; r_max from all D_env rewards;
+//   E_j    ProbeErrorByDepth from the fresh rows (the eps_m' data), j = 1..depth k_max;
+//   slope  SlopeWindow over the epochs' (eps_pi, eps_m') points.
+const Estimates& LiveEstimator::Measure(const EstimateInputs& in) {
+  const EstimateSettings& es = est_settings_;
+  const EpisodeStore& d_env = in.d_env;
+  const long n_env = d_env.NumSteps();
+  Estimates e;
+  Eigen::VectorXd rewards(n_env);
+  for (long i = 0; i < n_env; ++i) {
+    const StepIndex s = d_env.StepAt(i);
+    rewards(i) = d_env.Reward(s.episode, s.t);
+  }
+  e.r_max = estimators::EstimateRMax(rewards, es.r_max).r_max;
+
+  // pi_D by maximum likelihood of D_env's actions.
+  batch_.Resize(layout_, es.bc_batch_size);
+  for (int g = 0; g < es.bc_steps; ++g) {
+    for (int i = 0; i < es.bc_batch_size; ++i) d_env.FillTransition(d_env.Sample(rng_), batch_, i);
+    const BehaviourCloningStats st = pi_d_.Update(batch_, rng_);
+    if (st.applied) pi_d_fitted_ = true;
+  }
+  if (pi_d_fitted_) {
+    batch_.Resize(layout_, es.policy_histories);
+    for (int i = 0; i < es.policy_histories; ++i) d_env.FillTransition(d_env.Sample(rng_), batch_, i);
+    Eigen::MatrixXf mean_pi, log_std_pi, mean_d, log_std_d;
+    in.policy.GaussianParams(batch_.window, batch_.obs, &mean_pi, &log_std_pi);
+    pi_d_.policy().GaussianParams(batch_.window, batch_.obs, &mean_d, &log_std_d);
+    if (mean_pi.allFinite() && log_std_pi.allFinite() && mean_d.allFinite() && log_std_d.allFinite()) {
+      const estimators::PolicyShiftEstimate p = estimators::EstimatePolicyShift(
+          mean_pi.cast<double>(), log_std_pi.cast<double>(), mean_d.cast<double>(), log_std_d.cast<double>(),
+          es.policy_shift, rng_);
+      e.eps_pi = p.tv.quantile;
+      e.eps_pi_tv_mean = p.tv.mean;
+      e.eps_pi_kl = p.kl.mean;
+      e.eps_pi_kl_std_error = p.kl.std_error;
+    } else {
+      if (in.event) in.event("pi_phi or pi_D gave non-finite Gaussians; eps_pi not measured");
+    }
+  }
+
+  if (in.model != nullptr && in.model_fitted && in.model->dynamics() != nullptr) {
+    DynamicsModel& model = *in.model->dynamics();
+    estimators::ModelErrorSettings error = es.model_error;
+    error.resolution = settings_.eps_resolution;
+    if (settings_.eps_resolution_per_std == 1) error.resolution_per_dim = settings_.eps_resolution * OutputStd(d_env);
+    const long fresh = std::min<long>({in.since_fit, n_env, static_cast<long>(es.model_rows)});
+    const long fresh_all = std::min<long>(in.since_fit, n_env);
+    if (fresh >= es.min_fresh_rows) {
+      batch_.Resize(layout_, static_cast<int>(fresh));
+      for (long i = 0; i < fresh; ++i) d_env.FillTransition(d_env.StepAt(n_env - fresh + i), batch_, static_cast<int>(i));
+      double unused = 0;
+      const estimators::ModelErrorEstimate m =
+          ModelErrorOn(model, batch_, error, es.reward_error, rng_, &unused);
+      e.eps_m_prime = m.tv.mean;
+      e.eps_m_prime_std_error = m.tv.std_error;
+      e.eps_m_prime_nll = m.nll.mean;
+    }
+    if (in.holdout.size() >= 2) {
+      batch_.Resize(layout_, es.model_rows);
+      std::uniform_int_distribution<size_t> pick(0, in.holdout.size() - 1);
+      for (int i = 0; i < es.model_rows; ++i)
+        d_env.FillTransition(d_env.StepAt(in.holdout[pick(rng_)]), batch_, i);
+      const estimators::ModelErrorEstimate m =
+          ModelErrorOn(model, batch_, error, es.reward_error, rng_, &e.eps_r);
+      e.eps_m = m.tv.mean;
+      e.eps_m_std_error = m.tv.std_error;
+      e.eps_m_nll = m.nll.mean;
+    }
+    DepthProbeSettings probe = es.depth;
+    probe.k_max = std::max(probe.k_max, in.depth_k_max);
+    for (const estimators::ModelErrorEstimate& d :
+         ProbeErrorByDepth(d_env, n_env - fresh_all, model, probe, error, rng_))
+      e.eps_m_prime_by_depth.push_back(d.tv.mean);
+  }
+
+  if (std::isfinite(e.eps_pi) && std::isfinite(e.eps_m_prime)) {
+    slope_window_.Add(e.eps_pi, e.eps_m_prime, e.eps_m_prime_std_error);
+    slope_points_.insert(slope_points_.end(), {e.eps_pi, e.eps_m_prime, e.eps_m_prime_std_error});
+    const size_t keep = 3 * static_cast<size_t>(es.slope.capacity);
+    if (slope_points_.size() > keep) slope_points_.erase(slope_points_.begin(), slope_points_.end() - keep);
+  }
+  const estimators::SlopeFit fit = slope_window_.Fit();
+  e.slope = fit.slope;
+  e.slope_std_error = fit.slope_std_error;
+  latest_ = std::move(e);
+  return latest_;
+}
+
+
+void LiveEstimator::Save(BinaryWriter& w) {
+  w.Tag("estimates");
+  std::ostringstream rng_text;
+  rng_text << rng_;
+  w.String(rng_text.str());
+  w.Pod(static_cast<std::uint8_t>(pi_d_fitted_));
+  w.String(pi_d_.EncodeState());
+  latest_.VisitScalars([&](double& v) { w.Pod(v); });
+  w.Vector(latest_.eps_m_prime_by_depth);
+  w.Vector(slope_points_);
+}
+
+void LiveEstimator::Load(BinaryReader& r) {
+  r.Tag("estimates");
+  std::istringstream rng_text(r.String());
+  rng_text >> rng_;
+  if (!rng_text) r.Fail("bad estimator generator state");
+  pi_d_fitted_ = r.Pod<std::uint8_t>() != 0;
+  pi_d_.DecodeState(r.String(), "checkpoint (pi_D)");
+  latest_.VisitScalars([&](double& v) { v = r.Pod<double>(); });
+  latest_.eps_m_prime_by_depth = r.Vector<double>();
+  slope_points_ = r.Vector<double>();
+  if (slope_points_.size() % 3 != 0) r.Fail("slope points are not (eps_pi, eps_m', std error) triples");
+  slope_window_.Reset();
+  for (size_t i = 0; i < slope_points_.size(); i += 3)
+    slope_window_.Add(slope_points_[i], slope_points_[i + 1], slope_points_[i + 2]);
+}
+
+}  // namespace m3po::agent

@@ -1,0 +1,91 @@
+// Measures the live estimates (agent/estimates.h) of a run from its own data:
+// pi_D by behaviour cloning of D_env (Figure 12), eps_pi against it, the
+// model's errors eps_m and eps_m' and its per-depth errors E_j, eps_r, r_max
+// and the slope over the last epochs (docs/trainer.md, "Estimates").
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "agent/data/binary_io.h"
+#include "agent/data/episode_store.h"
+#include "agent/depth_probe.h"
+#include "agent/estimates.h"
+#include "agent/model/rollout_model.h"
+#include "agent/policy/behaviour_cloning.h"
+#include "agent/policy/sac.h"
+#include "agent/trainer_settings.h"
+#include "estimators/model_error.h"
+#include "estimators/policy_shift.h"
+#include "estimators/reward_error.h"
+#include "estimators/slope.h"
+
+namespace m3po::agent {
+
+// How the estimates are measured; fixed settings, not on the command line.
+struct EstimateSettings {
+  int bc_steps = 200;           // Behaviour-cloning updates of pi_D per epoch (warm-started), >= 1.
+  int bc_batch_size = 256;      // D_env rows per pi_D update, >= 1.
+  int policy_histories = 512;   // D_env windows sampled for eps_pi, >= 2.
+  int model_rows = 512;         // D_env rows sampled for eps_m; most recent fresh rows kept for eps_m', >= 2.
+  int min_fresh_rows = 10;      // eps_m' is nan with fewer untrained-on rows, >= 2.
+  estimators::PolicyShiftSettings policy_shift;  // quantile 0.95, 128 MC draws.
+  estimators::ModelErrorSettings model_error;    // resolution 0.1, 64 MC draws.
+  estimators::RewardErrorSettings reward_error;
+  estimators::RMaxSettings r_max;                // 10% relative margin.
+  estimators::SlopeWindowSettings slope;         // last 20 epochs, OLS.
+  DepthProbeSettings depth;                      // 128 starts, depths 1..10 (more if the schedule needs).
+  void Validate() const;
+};
+
+// What one measurement reads from the run.
+struct EstimateInputs {
+  const EpisodeStore& d_env;
+  Sac& policy;                      // pi_phi.
+  RolloutModel* model;              // Null, or a model whose dynamics() may be null (the oracle).
+  bool model_fitted;
+  long since_fit;                   // D_env's newest steps not yet fitted on: eps_m''s fresh data.
+  const std::vector<long>& holdout; // D_env steps no fit uses: eps_m's data.
+  int depth_k_max;                  // E_j are measured for j = 1..max(this, settings' depth).
+  std::function<void(const std::string&)> event;  // Told what could not be measured and why.
+};
+
+// Measures Estimates for one run, from its own generator (so measuring never
+// changes training), keeping pi_D (fitted by behaviour cloning, Figure 12)
+// and the slope's window of (eps_pi, eps_m') points between epochs.
+class LiveEstimator {
+ public:
+  // policy: pi_phi's architecture, which pi_D shares; the run's settings give
+  // pi_D's learning rate and the model errors' resolution; pi_d_seed: pi_D's
+  // initial parameters; seed: the estimators' own generator.
+  LiveEstimator(const WindowLayout& layout, const Eigen::VectorXd& action_low, const Eigen::VectorXd& action_high,
+                const MetaPolicySettings& policy, const TrainerSettings& settings, std::uint64_t pi_d_seed,
+                std::uint64_t seed);
+
+  // Updates pi_D, then measures every estimate it can (docs/trainer.md,
+  // "Estimates"); returns the new record (also latest()).
+  const Estimates& Measure(const EstimateInputs& in);
+  const Estimates& latest() const { return latest_; }
+  const EstimateSettings& settings() const { return est_settings_; }
+
+  // pi_D, the generator, the latest record and the slope's points.
+  void Save(BinaryWriter& w);
+  void Load(BinaryReader& r);
+
+ private:
+  TrainerSettings settings_;
+  EstimateSettings est_settings_;
+  WindowLayout layout_;
+  std::mt19937_64 rng_;
+  BehaviourCloning pi_d_;
+  bool pi_d_fitted_ = false;
+  estimators::SlopeWindow slope_window_;
+  std::vector<double> slope_points_;  // (eps_pi, eps_m', std error) triples fed to slope_window_.
+  Estimates latest_;
+  TransitionBatch batch_;
+};
+
+}  // namespace m3po::agent
