@@ -15,6 +15,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(M3PO_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(M3PO_BENCH "Build the benchmark programs in bench/" ON)
+option(M3PO_PYTHON "Build the Python module in python/ (needs pybind11 and numpy; skipped if missing)" ON)
 
 add_compile_options(-Wall -Wextra)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
@@ -45,4 +46,13 @@ endif()
 
 enable_testing()
 add_subdirectory(tests)
+# The Python module and its pytest suite (docs/python.md). Not under the
+# sanitizers: an instrumented extension loads only into a Python started with
+# libasan preloaded, and LeakSanitizer then reports the interpreter's own
+# never-freed allocations; the libraries it wraps are checked by the C++ suite.
+if(M3PO_PYTHON AND M3PO_SANITIZE)
+  message(STATUS "m3po Python module: skipped under M3PO_SANITIZE")
+elseif(M3PO_PYTHON)
+  add_subdirectory(python)
+endif()
 m3po_guard_executables(${CMAKE_CURRENT_SOURCE_DIR})

@@ -21,6 +21,18 @@ void CheckUnit(const char* name, double value) {
   }
 }
 
+// g^k for an integer k by repeated squaring: within a few long-double ulps of std::pow,
+// and about 30 times cheaper here (long-double pow is a library call of ~1 us).
+Real PowInt(Real g, int k) {
+  if (k < 0) return 1 / PowInt(g, -k);
+  Real result = 1, base = g;
+  for (unsigned e = static_cast<unsigned>(k); e != 0; e >>= 1) {
+    if (e & 1u) result *= base;
+    base *= base;
+  }
+  return result;
+}
+
 // Theorem 1 = MBPO 4.1 (Eq. 2).
 Real PublishedT1(const BoundInputs& in) {
   const Real g = in.gamma, em = in.eps_m, ep = in.eps_pi;
@@ -29,7 +41,7 @@ Real PublishedT1(const BoundInputs& in) {
 
 // The common shape of Eqs. 3/18 (x = eps_pi + eps_m) and Eq. 10 (x = eps_m' - eps_pi).
 Real PublishedBranched(Real g, int k, Real ep, Real x) {
-  const Real gk = std::pow(g, static_cast<Real>(k));
+  const Real gk = PowInt(g, k);
   const Real om = 1 - g;
   return 2 * ep * (1 + g * g) / (om * om) +
          (g - k * gk + (k - 1) * gk * g) / (om * om) * x +
@@ -40,8 +52,8 @@ Real PublishedBranched(Real g, int k, Real ep, Real x) {
 // Eq. 28 prints the second coefficient as (1 - k g^(k-1) + (k-1) g^k) g / (1-g)^2;
 // it equals Eq. 10's, but is evaluated as printed.
 Real PublishedT5(Real g, int k, Real ep, Real x) {
-  const Real gk = std::pow(g, static_cast<Real>(k));
-  const Real gk1 = std::pow(g, static_cast<Real>(k - 1));
+  const Real gk = PowInt(g, k);
+  const Real gk1 = PowInt(g, k - 1);
   const Real om = 1 - g;
   return 2 * ep * (1 + g * g) / (om * om) +
          (1 - k * gk1 + (k - 1) * gk) / (om * om) * g * x +
@@ -52,7 +64,7 @@ Real PublishedT5(Real g, int k, Real ep, Real x) {
 // MBPO Theorems 4.2/4.3: 2 r_max [g^(k+1) eps_pi/(1-g)^2 + (g^k + c) eps_pi/(1-g)
 // + k post/(1-g)], with c = 2 for Theorem 4.2 and c = 0 for Theorem 4.3.
 Real PublishedMbpoBranched(Real g, int k, Real ep, Real c, Real post) {
-  const Real gk = std::pow(g, static_cast<Real>(k));
+  const Real gk = PowInt(g, k);
   const Real om = 1 - g;
   return 2 * (gk * g * ep / (om * om) + (gk + c) * ep / om + k * post / om);
 }

@@ -8,8 +8,10 @@ packages=(
   libboost-dev libboost-program-options-dev libboost-iostreams-dev libboost-filesystem-dev
   libgtest-dev
   libmujoco-dev libqhull-dev
+  libegl-dev libegl-mesa0 libgl1-mesa-dri libpng-dev
   gnuplot-nox libgnuplot-iostream-dev
   libxml2-utils
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 )
 missing=()
 for p in "${packages[@]}"; do
