@@ -61,16 +61,17 @@ def test_the_binding_adds_little_per_point():
     assert ratio >= 20, text
 
 
-@pytest.mark.xfail(strict=False, reason="bounds' published forms of Theorems 2-7 spend ~0.5 us per point in "
-                                        "long-double std::pow, which caps the ratio at 5-10 (docs/python.md)")
+@pytest.mark.xfail(strict=False, reason="42-43x measured on a quiet core: ~50 ns per point, 34 ns of it the "
+                                        "broadcast loop and input checks (docs/python.md)")
 def test_a_figure5_grid_is_50_times_faster_than_a_loop():
     text, ratio = report(3, "eps_m_prime")
     assert ratio >= 50, text
 
 
 def test_a_figure5_grid_is_faster_than_a_loop():
+    # 42-43x measured on a quiet core; the margin absorbs a loaded machine.
     text, ratio = report(3, "eps_m_prime")
-    assert ratio >= 3, text
+    assert ratio >= 15, text
 
 
 if __name__ == "__main__":
