@@ -7,6 +7,7 @@
 #include "agent/model/meta_model.h"
 #include "agent/model/mlp_ensemble.h"
 #include "agent/model/oracle_model.h"
+#include "agent/model/split_oracle_model.h"
 
 namespace m3po::agent {
 
@@ -37,7 +38,10 @@ std::unique_ptr<RolloutModel> MakeRolloutModel(const TrainerSettings& s, const W
   } else {
     model = std::make_unique<MlpEnsemble>(layout, m);
   }
-  return std::make_unique<EnsembleRolloutModel>(std::move(model), s.model_fit_rows);
+  auto learned = std::make_unique<EnsembleRolloutModel>(std::move(model), s.model_fit_rows);
+  if (s.model == "learned") return learned;
+  const auto part = s.model == "oracle-reward" ? SplitOracleModel::TruePart::kReward : SplitOracleModel::TruePart::kNextObs;
+  return std::make_unique<SplitOracleModel>(std::move(learned), std::make_unique<OracleModel>(s.env), part);
 }
 
 }  // namespace m3po::agent

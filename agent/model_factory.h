@@ -11,8 +11,9 @@
 namespace m3po::agent {
 
 // The model of settings.algo (agent/algorithm.h: the meta-model for m3po, the
-// MLP ensemble for m2po and mbpo) with the settings' sizes, or the oracle when
-// settings.model is "oracle", for an env with the given layout, initialised
+// MLP ensemble for m2po and mbpo) with the settings' sizes, the oracle when
+// settings.model is "oracle", or that model split with the oracle for
+// "oracle-reward" and "oracle-dynamics", for an env with the given layout, initialised
 // from seed. Throws std::invalid_argument for an algo without a model.
 std::unique_ptr<RolloutModel> MakeRolloutModel(const TrainerSettings& settings, const WindowLayout& layout,
                                                std::uint64_t seed);

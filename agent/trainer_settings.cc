@@ -106,11 +106,16 @@ std::string FormatIntList(const std::vector<int>& v) {
 
 void TrainerSettings::Validate() const {
   const Algorithm& a = FindAlgorithm(algo, "TrainerSettings.algo: ");
-  if (model != "learned" && model != "oracle")
-    Range("model", "learned or oracle", "'" + model + "'");
-  if (model == "oracle" && !a.model) Range("model", "learned for an algo without a model (" + algo + ")", "'oracle'");
+  if (model != "learned" && model != "oracle" && model != "oracle-reward" && model != "oracle-dynamics")
+    Range("model", "learned, oracle, oracle-reward or oracle-dynamics", "'" + model + "'");
+  if (model != "learned" && !a.model)
+    Range("model", "learned for an algo without a model (" + algo + ")", "'" + model + "'");
   if (env.empty()) throw std::invalid_argument("TrainerSettings.env must name an environment");
-  KSchedule::Parse(k_schedule);  // Throws naming the spec.
+  const KSchedule schedule = KSchedule::Parse(k_schedule);  // Throws naming the spec.
+  // A split model pairs the true and the learned step only on one-step branches
+  // (agent/model/split_oracle_model.h).
+  if ((model == "oracle-reward" || model == "oracle-dynamics") && schedule.MaxK() != 1)
+    Range("model", "learned or oracle with a k schedule other than fixed:1 (" + k_schedule + ")", "'" + model + "'");
   AtLeast("threads", threads, 0);
   AtLeast("epochs", epochs, 1);
   AtLeast("steps_per_epoch", steps_per_epoch, 1);

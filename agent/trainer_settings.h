@@ -106,7 +106,7 @@ void VisitSettings(TrainerSettings& s, Visitor&& v) {
   v("encoder-hidden", s.encoder_hidden, "GRU width of the recurrent context encoder (m3po, m2po, pearl-rnn)");
   v("encoder-product-hidden", s.encoder_product_hidden,
     "hidden widths of pearl-vanilla's per-transition encoder MLP, e.g. 200,200,200");
-  v("model", s.model, "learned (the algo's model) | oracle (rollouts stepped by the real env; a diagnostic)");
+  v("model", s.model, "learned (the algo's model) | oracle (rollouts stepped by the real env) | oracle-reward, oracle-dynamics (true rewards or true next observations with the learned rest, k = 1); oracles are diagnostics");
   v("ensemble-size", s.ensemble_size, "B: model ensemble members");
   v("elites", s.elites, "members used in rollouts (best on held-out data)");
   v("model-hidden", s.model_hidden, "hidden widths of each member's feed-forward net, e.g. 400,400 (default: the model's)");

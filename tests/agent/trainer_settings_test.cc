@@ -49,6 +49,23 @@ TEST(TrainerSettingsTest, ValidateNamesTheParameter) {
   EXPECT_NE(ErrorOf([&] { s.Validate(); }).find("k-schedule"), std::string::npos);
 }
 
+TEST(TrainerSettingsTest, SplitOracleModelsNeedOneStepBranches) {
+  TrainerSettings s;
+  s.model = "oracle-dynamics";
+  EXPECT_NO_THROW(s.Validate());
+  s.k_schedule = "fixed:5";
+  EXPECT_NE(ErrorOf([&] { s.Validate(); }).find("model"), std::string::npos);
+  s.k_schedule = "bound:kmax=10";
+  EXPECT_NE(ErrorOf([&] { s.Validate(); }).find("fixed:1"), std::string::npos);
+  s = TrainerSettings();
+  s.model = "oracle-rewards";
+  EXPECT_NE(ErrorOf([&] { s.Validate(); }).find("oracle-reward or oracle-dynamics"), std::string::npos);
+  s = TrainerSettings();
+  s.algo = "sac";
+  s.model = "oracle-reward";
+  EXPECT_NE(ErrorOf([&] { s.Validate(); }).find("without a model"), std::string::npos);
+}
+
 TEST(TrainerSettingsTest, IniRoundTripsEverySetting) {
   TrainerSettings s;
   s.env = "halfcheetah-fwd-bwd";

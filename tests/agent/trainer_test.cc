@@ -113,6 +113,13 @@ TEST(TrainerTest, OracleModelRunResumesIdentically) {
   ExpectResumedRunEqualsUninterrupted(s, "oracle");
 }
 
+// The split models checkpoint the learned half and the oracle's record.
+TEST(TrainerTest, SplitOracleModelRunResumesIdentically) {
+  TrainerSettings s = Tiny("m3po");
+  s.model = "oracle-reward";
+  ExpectResumedRunEqualsUninterrupted(s, "oracle_reward");
+}
+
 INSTANTIATE_TEST_SUITE_P(Algos, ResumeTest,
                          ::testing::Values("pearl", "pearl-vanilla", "m3po", "m2po", "sac", "mbpo"));
 

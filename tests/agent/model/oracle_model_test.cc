@@ -4,40 +4,10 @@
 
 #include <random>
 
-#include "envs/registry.h"
+#include "tests/agent/model/recorded_episodes.h"
 
 namespace m3po::agent {
 namespace {
-
-// Two point-mass episodes of `steps` steps recorded into both D_env and the
-// oracle, as the trainer does; the environment's own results are kept to
-// compare with.
-struct Recorded {
-  std::unique_ptr<envs::Env> env = envs::MakeEnv("point-mass");
-  WindowLayout layout{env->Spec().obs_dim, env->Spec().act_dim, 4};
-  EpisodeStore d_env{layout};
-  OracleModel oracle{"point-mass"};
-  std::vector<Eigen::VectorXd> actions, next_obs;
-  std::vector<double> rewards;
-
-  explicit Recorded(int steps) {
-    std::mt19937_64 rng(3);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    for (int e = 0; e < 2; ++e) {
-      d_env.BeginEpisode(env->Reset(100 + e).cast<float>());
-      for (int t = 0; t < steps; ++t) {
-        Eigen::VectorXd a(layout.act_dim);
-        for (int d = 0; d < layout.act_dim; ++d) a(d) = u(rng);
-        oracle.BeforeEnvStep(*env, a);
-        const envs::StepResult& r = env->Step(a);
-        d_env.Append(a.cast<float>(), static_cast<float>(r.reward), r.obs.cast<float>(), r.terminated);
-        actions.push_back(a);
-        next_obs.push_back(r.obs);
-        rewards.push_back(r.reward);
-      }
-    }
-  }
-};
 
 // Replaying the real action from every recorded step gives the real next
 // observation and reward, to the bit (float rounding of the rollout's rows aside).
