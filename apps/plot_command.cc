@@ -291,7 +291,9 @@ int RunCurves(const Args& args) {
   po::options_description desc("m3po plot curves");
   desc.add_options()
       ("runs", po::value<std::vector<std::string>>()->multitoken()->required(),
-       "run folders (each holds progress.csv, docs/logs.md) or .csv files")
+       "run folders (each holds progress.csv, docs/logs.md) or .csv files; LABEL=DIR names the curve "
+       "(runs with one label are its seeds; default: the algo), e.g. to compare runs of one algo "
+       "from different sweeps")
       ("metric", po::value<std::string>()->default_value("return"),
        "return | eps_m | eps_pi | eps_m_prime | slope | k");
   desc.add(OutputOptions(900, 500));
@@ -304,8 +306,18 @@ int RunCurves(const Args& args) {
   const p::RenderSettings render = ReadRender(vm);
   std::vector<std::pair<std::string, std::vector<p::ProgressRow>>> runs;
   for (const std::string& run : vm["runs"].as<std::vector<std::string>>()) {
-    const std::string path = p::ProgressPath(run);
-    runs.emplace_back(path, p::ReadProgressLog(path));
+    // LABEL=DIR: a label has no '/', so a path that merely contains '=' stays a path.
+    const size_t eq = run.find('=');
+    const bool labelled = eq != std::string::npos && run.find('/') > eq;
+    if (labelled && (eq == 0 || eq + 1 == run.size())) {
+      throw std::invalid_argument("--runs '" + run + "': LABEL=DIR needs both a label and a folder");
+    }
+    const std::string path = p::ProgressPath(labelled ? run.substr(eq + 1) : run);
+    std::vector<p::ProgressRow> rows = p::ReadProgressLog(path);
+    if (labelled) {
+      for (p::ProgressRow& r : rows) r.algo = run.substr(0, eq);
+    }
+    runs.emplace_back(path, std::move(rows));
   }
   std::cout << "plot curves: metric " << p::ToString(metric) << " (column " << p::ColumnOf(metric) << "), "
             << runs.size() << " run" << (runs.size() == 1 ? "" : "s") << "\n";

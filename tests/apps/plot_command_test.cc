@@ -58,6 +58,25 @@ TEST(PlotCommandTest, BoundCompareAndCurvesDrawPngs) {
   EXPECT_TRUE(Contains(curves.out, "pearl/point-mass: no measured eps_m (all nan), not drawn")) << curves.out;
 }
 
+// The same algo and seed from two sweeps: one curve each under its label, where
+// without labels they would be the same (algo, seed) twice.
+TEST(PlotCommandTest, LabelledRunsAreTheirOwnCurves) {
+  TempDir dir;
+  const std::string out = " --out " + dir.path() + "/curves.png";
+  CommandResult r = RunM3po("plot curves --runs " + kLogs + "m3po_s0 " + kLogs + "m3po_s0" + out);
+  EXPECT_NE(0, r.exit_code);
+  EXPECT_TRUE(Contains(r.err, "appears twice")) << r.err;
+  r = RunM3po("plot curves --runs first=" + kLogs + "m3po_s0 second=" + kLogs + "m3po_s0 second=" + kLogs +
+              "m3po_s1" + out);
+  ASSERT_EQ(0, r.exit_code) << r.err;
+  EXPECT_TRUE(Contains(r.out, "first / point-mass: 1 seed, 3 points")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "second / point-mass: 2 seeds, 3 points")) << r.out;
+  EXPECT_TRUE(Contains(ReadFile(dir.path() + "/curves.csv"), "\nfirst,point-mass,")) << ReadFile(dir.path() + "/curves.csv");
+  r = RunM3po("plot curves --runs =" + kLogs + "m3po_s0" + out);
+  EXPECT_NE(0, r.exit_code);
+  EXPECT_TRUE(Contains(r.err, "LABEL=DIR needs both a label and a folder")) << r.err;
+}
+
 TEST(PlotCommandTest, MalformedLogNamesFileAndLineAndWritesNothing) {
   TempDir dir;
   const CommandResult r = RunM3po("plot curves --runs " + kLogs + "m3po_s0 " + kLogs + "bad_number --out " +
