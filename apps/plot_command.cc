@@ -312,6 +312,9 @@ int RunCurves(const Args& args) {
     if (labelled && (eq == 0 || eq + 1 == run.size())) {
       throw std::invalid_argument("--runs '" + run + "': LABEL=DIR needs both a label and a folder");
     }
+    if (labelled && run.find_first_of(",\"") < eq) {
+      throw std::invalid_argument("--runs '" + run + "': a label may not contain ',' or '\"' (it is a CSV field)");
+    }
     const std::string path = p::ProgressPath(labelled ? run.substr(eq + 1) : run);
     std::vector<p::ProgressRow> rows = p::ReadProgressLog(path);
     if (labelled) {

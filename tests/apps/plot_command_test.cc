@@ -75,6 +75,9 @@ TEST(PlotCommandTest, LabelledRunsAreTheirOwnCurves) {
   r = RunM3po("plot curves --runs =" + kLogs + "m3po_s0" + out);
   EXPECT_NE(0, r.exit_code);
   EXPECT_TRUE(Contains(r.err, "LABEL=DIR needs both a label and a folder")) << r.err;
+  r = RunM3po("plot curves --runs a,b=" + kLogs + "m3po_s0" + out);
+  EXPECT_NE(0, r.exit_code);
+  EXPECT_TRUE(Contains(r.err, "a label may not contain ','")) << r.err;
 }
 
 TEST(PlotCommandTest, MalformedLogNamesFileAndLineAndWritesNothing) {
