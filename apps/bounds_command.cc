@@ -29,7 +29,7 @@ po::options_description InputOptions(bool with_k) {
       ("theorem", po::value<std::string>()->required(), kTheoremHelp)
       ("gamma", po::value<double>()->required(), "discount gamma in [0, 1)");
   if (with_k) {
-    d.add_options()("k", po::value<int>(), "branch length k >= 1 (theorems 2-7, mbpo-4.2/4.3, depth, depth-per-step)");
+    d.add_options()("k", po::value<int>(), "branch length k in [1, 10000] (theorems 2-7, mbpo-4.2/4.3, depth, depth-per-step)");
   }
   d.add_options()
       ("eps-m", po::value<double>(), "model error under pi_D, eps_m in [0, 1] (theorems 1, 2, 4, 6, mbpo-4.1/4.2)")
@@ -245,7 +245,7 @@ int RunBounds(const Args& args) {
 int RunChooseK(const Args& args) {
   po::options_description desc = InputOptions(false);
   desc.add_options()
-      ("k-max", po::value<int>()->required(), "largest branch length considered, >= 1")
+      ("k-max", po::value<int>()->required(), "largest branch length considered, in [1, 10000] (the scan costs grow as k-max^2)")
       ("form", po::value<std::string>()->default_value("tight"),
        "published | series | tight (tight: the tightest valid form, the only one with interior optima "
        "for theorems 3/5/7)");

@@ -1,5 +1,6 @@
 #include "apps/cli.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -12,8 +13,10 @@ bool ParseOrHelp(const Args& args, const po::options_description& desc, const st
   po::options_description all;
   all.add(desc);
   all.add_options()("help,h", "show this help");
-  auto parser = po::command_line_parser(args).options(all);
-  if (positional) parser.positional(*positional);
+  const po::positional_options_description none;
+  auto parser = po::command_line_parser(args).options(all).style(po::command_line_style::default_style &
+                                                                  ~po::command_line_style::allow_guessing);
+  parser.positional(positional ? *positional : none);
   po::store(parser.run(), vm);
   if (vm.count("help")) {
     out << "usage: " << usage << "\n\n" << all << "\n";
@@ -22,6 +25,20 @@ bool ParseOrHelp(const Args& args, const po::options_description& desc, const st
   po::notify(vm);
   return true;
 }
+
+void validate(boost::any& out, const std::vector<std::string>& values, Seed*, int) {
+  const std::string& text = po::validators::get_single_string(values);
+  Seed seed;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), seed.value);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size()) {
+    po::error_with_option_name e("option '%canonical_option%': '%value%' is not a decimal integer in [0, 2^64)");
+    e.set_substitute("value", text);
+    throw e;
+  }
+  out = seed;
+}
+
+std::ostream& operator<<(std::ostream& out, const Seed& seed) { return out << seed.value; }
 
 std::string JsonString(const std::string& s) {
   std::string r = "\"";

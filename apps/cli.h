@@ -3,6 +3,7 @@
 #pragma once
 
 #include <boost/program_options.hpp>
+#include <cstdint>
 #include <map>
 #include <ostream>
 #include <string>
@@ -15,11 +16,20 @@ namespace m3po::apps {
 
 namespace po = boost::program_options;
 
-// Parses args against desc (no positionals unless given). Returns false when
-// --help was asked for, after printing usage and desc to out.
+// Parses args against desc. Flags must be spelled in full (no guessing from a
+// prefix) and positional arguments are refused unless `positional` names them.
+// Returns false when --help was asked for, after printing usage and desc to out.
 bool ParseOrHelp(const Args& args, const po::options_description& desc, const std::string& usage,
                  po::variables_map& vm, std::ostream& out,
                  const po::positional_options_description* positional = nullptr);
+
+// A seed flag's value: a decimal integer in [0, 2^64), read strictly (Boost's
+// own reading of an unsigned type turns "-1" into 2^64 - 1).
+struct Seed {
+  std::uint64_t value = 0;
+};
+void validate(boost::any& out, const std::vector<std::string>& values, Seed*, int);
+std::ostream& operator<<(std::ostream& out, const Seed& seed);
 
 // One flat JSON object, keys in insertion order.
 class JsonObject {

@@ -148,7 +148,7 @@ int RunRollout(const Args& args) {
   desc.add_options()("name", po::value<std::string>(), "environment name")(
       "policy", po::value<std::string>()->default_value("random"), kPolicyHelp)(
       "episodes", po::value<int>()->default_value(1), "number of episodes, >= 1")(
-      "seed", po::value<uint64_t>()->default_value(0), "episode e resets with seed S + e; the random policy "
+      "seed", po::value<Seed>()->default_value(Seed{0}), "episode e resets with seed S + e; the random policy "
       "draws from its own generator seeded with S")(
       "json", po::bool_switch(), "print one JSON object");
   po::positional_options_description pos;
@@ -158,7 +158,7 @@ int RunRollout(const Args& args) {
   const std::string policy = vm["policy"].as<std::string>();
   const int episodes = vm["episodes"].as<int>();
   if (episodes < 1) throw std::invalid_argument("--episodes must be >= 1 (got " + std::to_string(episodes) + ")");
-  const uint64_t seed = vm["seed"].as<uint64_t>();
+  const uint64_t seed = vm["seed"].as<Seed>().value;
   auto env = e::MakeEnv(NameFrom(vm));
   const e::EnvSpec& s = env->Spec();
 
@@ -223,7 +223,7 @@ int RunRender(const Args& args) {
       "policy", po::value<std::string>()->default_value("random"), kPolicyHelp)(
       "steps", po::value<int>()->default_value(200), "env steps to run, >= 1 (fewer if the episode ends)")(
       "every", po::value<int>()->default_value(1), "a frame every K env steps, >= 1 (and one of the reset state)")(
-      "seed", po::value<uint64_t>()->default_value(0), "reset seed; the random policy's generator is seeded with it")(
+      "seed", po::value<Seed>()->default_value(Seed{0}), "reset seed; the random policy's generator is seeded with it")(
       "width", po::value<int>()->default_value(640), "frame width in pixels")(
       "height", po::value<int>()->default_value(480), "frame height in pixels");
   po::positional_options_description pos;
@@ -234,7 +234,7 @@ int RunRender(const Args& args) {
   const int steps = vm["steps"].as<int>(), every = vm["every"].as<int>();
   if (steps < 1) throw std::invalid_argument("--steps must be >= 1 (got " + std::to_string(steps) + ")");
   if (every < 1) throw std::invalid_argument("--every must be >= 1 (got " + std::to_string(every) + ")");
-  const uint64_t seed = vm["seed"].as<uint64_t>();
+  const uint64_t seed = vm["seed"].as<Seed>().value;
   e::RenderSettings rs;
   rs.width = vm["width"].as<int>();
   rs.height = vm["height"].as<int>();

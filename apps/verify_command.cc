@@ -122,11 +122,11 @@ int RunVerify(const Args& args) {
       ("convention", po::value<std::string>()->default_value("paper"),
        "paper (a_{t+1} ~ pi(.|s_t), Appendix A.7) | standard (a_t ~ pi(.|s_t))")
       ("instances", po::value<long>()->default_value(1000),
-       "random: instances checked; adversarial: evaluations per theorem and form")
+       "random: instances checked; adversarial: evaluations per theorem and form; at most 10^7")
       ("search", po::value<std::string>()->default_value("random"), "random | adversarial")
       ("budget-seconds", po::value<double>()->default_value(0.0),
-       "adversarial: wall-clock budget per theorem and form (0 = only --instances)")
-      ("seed", po::value<unsigned long long>()->default_value(1), "seed of the instance generator")
+       "adversarial: wall-clock budget per theorem and form, at most 86400 (0 = only --instances)")
+      ("seed", po::value<Seed>()->default_value(Seed{1}), "seed of the instance generator")
       ("out", po::value<std::string>(), "directory for the worst counterexample of each row (JSON)")
       ("instance", po::value<std::string>(), "re-check one saved instance file instead of searching")
       ("json", po::bool_switch(), "print one JSON object instead of a table");
@@ -145,7 +145,7 @@ int RunVerify(const Args& args) {
   s.search = b::ParseSearch(vm["search"].as<std::string>());
   s.instances = vm["instances"].as<long>();
   s.budget_seconds = vm["budget-seconds"].as<double>();
-  s.seed = vm["seed"].as<unsigned long long>();
+  s.seed = vm["seed"].as<Seed>().value;
   const std::string out_dir = vm.count("out") ? vm["out"].as<std::string>() : "";
   const std::vector<b::SummaryRow> rows = b::Verifier(s).Run();
 

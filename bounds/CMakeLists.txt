@@ -10,6 +10,7 @@ add_library(m3po_bounds
   instance_generator.cc
   verifier.cc
   instance_io.cc
+  json.cc
   history_mdp.cc
 )
 target_include_directories(m3po_bounds PUBLIC ${PROJECT_SOURCE_DIR})

@@ -6,8 +6,9 @@
 namespace m3po::bounds {
 
 KChoice ChooseK(Theorem theorem, Form form, const BoundInputs& in, int k_max) {
-  if (k_max < 1) {
-    throw std::invalid_argument("k_max must be an integer >= 1, got " + std::to_string(k_max));
+  if (k_max < 1 || k_max > kMaxBranchLength) {
+    throw std::invalid_argument("k_max must be an integer in [1, " + std::to_string(kMaxBranchLength) + "], got " +
+                                std::to_string(k_max));
   }
   BoundInputs at = in;
   at.k = 1;

@@ -171,8 +171,9 @@ double DepthAwareDiscrepancy(Form form, const DepthAwareInputs& in) {
 }
 
 KChoice ChooseKDepthAware(Form form, const DepthAwareInputs& in, int k_max) {
-  if (k_max < 1) {
-    throw std::invalid_argument("k_max must be an integer >= 1, got " + std::to_string(k_max));
+  if (k_max < 1 || k_max > kMaxBranchLength) {
+    throw std::invalid_argument("k_max must be an integer in [1, " + std::to_string(kMaxBranchLength) + "], got " +
+                                std::to_string(k_max));
   }
   if (in.eps_m_prime_by_depth.size() < static_cast<size_t>(k_max)) {
     throw std::invalid_argument("eps_m_prime_by_depth must hold at least k_max = " +

@@ -1,27 +1,38 @@
 #include "bounds/instance_io.h"
 
-// Silences Boost 1.74 property_tree's deprecation note about global bind placeholders.
-#define BOOST_BIND_GLOBAL_PLACEHOLDERS
-#include <boost/property_tree/json_parser.hpp>
-#include <boost/property_tree/ptree.hpp>
-#include <cerrno>
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
+#include "bounds/json.h"
+
 namespace m3po::bounds {
 namespace {
 
-using boost::property_tree::ptree;
+// Every key the format has (InstanceToJson writes them); any other is refused.
+constexpr const char* kKeys[] = {"format", "theorem", "form",    "convention", "ratio", "k",      "gamma",
+                                 "r_max",  "mu0",     "p",       "p_theta",    "pi",    "pi_data", "r",
+                                 "r_theta"};
 
 std::string Num(double x) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", x);
   return buf;
+}
+
+// The shortest text that reads back as x, for messages.
+std::string Shortest(double x) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
 }
 
 std::string Quote(const std::string& s) {
@@ -59,86 +70,83 @@ std::string Kernel(const Eigen::MatrixXd& p, int S, int A) {
   return s + "]";
 }
 
+// Typed access to an instance document, every error naming the file and the key.
 class Reader {
  public:
-  Reader(const ptree& root, const std::string& path) : root_(root), path_(path) {}
+  Reader(const JsonValue& root, const std::string& path) : root_(root), path_(path) {
+    if (root.type != JsonValue::Type::kObject) {
+      throw std::invalid_argument(path + ": must be a JSON object, is " + JsonValue::Describe(root.type));
+    }
+  }
 
   [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
     throw std::invalid_argument(path_ + ": key '" + key + "': " + what);
   }
 
-  const ptree& Child(const ptree& node, const std::string& key) const {
-    const auto it = node.find(key);
-    if (it == node.not_found()) Fail(key, "missing");
-    return it->second;
+  bool Has(const std::string& key) const { return root_.Find(key) != nullptr; }
+
+  const JsonValue& Child(const std::string& key) const {
+    const JsonValue* v = root_.Find(key);
+    if (v == nullptr) Fail(key, "missing");
+    return *v;
   }
 
-  double Number(const ptree& node, const std::string& key) const {
-    const std::string& text = node.data();
-    if (!node.empty() || text.empty()) Fail(key, "must be a number");
-    char* end = nullptr;
-    errno = 0;
-    const double v = std::strtod(text.c_str(), &end);
-    if (end == text.c_str() || *end != '\0' || errno == ERANGE) {
-      Fail(key, "must be a number, got '" + text + "'");
+  double Number(const JsonValue& node, const std::string& key) const {
+    if (node.type != JsonValue::Type::kNumber) {
+      Fail(key, std::string("must be a number, is ") + JsonValue::Describe(node.type) +
+                    (node.type == JsonValue::Type::kString ? " (\"" + node.text + "\")" : ""));
     }
-    return v;
+    return node.number;
   }
 
-  double Scalar(const std::string& key) const { return Number(Child(root_, key), key); }
+  double Scalar(const std::string& key) const { return Number(Child(key), key); }
 
+  // An optional string member: "" when absent.
   std::string String(const std::string& key) const {
-    const auto it = root_.find(key);
-    if (it == root_.not_found()) return "";
-    return it->second.data();
+    const JsonValue* v = root_.Find(key);
+    if (v == nullptr) return "";
+    if (v->type != JsonValue::Type::kString) Fail(key, std::string("must be a string, is ") + JsonValue::Describe(v->type));
+    return v->text;
   }
 
-  std::vector<const ptree*> Array(const ptree& node, const std::string& key, long size) const {
-    std::vector<const ptree*> items;
-    for (const auto& kv : node) {
-      if (!kv.first.empty()) Fail(key, "must be an array");
-      items.push_back(&kv.second);
+  const std::vector<JsonValue>& Array(const JsonValue& node, const std::string& key, long size) const {
+    if (node.type != JsonValue::Type::kArray) Fail(key, std::string("must be an array, is ") + JsonValue::Describe(node.type));
+    const long n = static_cast<long>(node.items.size());
+    if (size >= 0 && n != size) {
+      Fail(key, "must have " + std::to_string(size) + " entries, has " + std::to_string(n));
     }
-    if (size >= 0 && static_cast<long>(items.size()) != size) {
-      Fail(key, "must have " + std::to_string(size) + " entries, has " +
-                    std::to_string(items.size()));
-    }
-    if (items.empty()) Fail(key, "must be a non-empty array");
-    return items;
+    if (n == 0) Fail(key, "must be a non-empty array");
+    return node.items;
   }
 
   Eigen::MatrixXd Matrix(const std::string& key, long rows, long cols) const {
-    const auto r = Array(Child(root_, key), key, rows);
+    const auto& r = Array(Child(key), key, rows);
     Eigen::MatrixXd m(r.size(), cols);
     for (size_t i = 0; i < r.size(); ++i) {
       const std::string ki = key + "[" + std::to_string(i) + "]";
-      const auto c = Array(*r[i], ki, cols);
-      for (size_t j = 0; j < c.size(); ++j) {
-        m(i, j) = Number(*c[j], ki + "[" + std::to_string(j) + "]");
-      }
+      const auto& c = Array(r[i], ki, cols);
+      for (size_t j = 0; j < c.size(); ++j) m(i, j) = Number(c[j], ki + "[" + std::to_string(j) + "]");
     }
     return m;
   }
 
   Eigen::MatrixXd Kernel(const std::string& key, int S, int A) const {
-    const auto r = Array(Child(root_, key), key, S);
+    const auto& r = Array(Child(key), key, S);
     Eigen::MatrixXd p(S, A * S);
     for (int i = 0; i < S; ++i) {
       const std::string ki = key + "[" + std::to_string(i) + "]";
-      const auto acts = Array(*r[i], ki, A);
+      const auto& acts = Array(r[i], ki, A);
       for (int a = 0; a < A; ++a) {
         const std::string ka = ki + "[" + std::to_string(a) + "]";
-        const auto next = Array(*acts[a], ka, S);
-        for (int j = 0; j < S; ++j) p(i, a * S + j) = Number(*next[j], ka + "[" + std::to_string(j) + "]");
+        const auto& next = Array(acts[a], ka, S);
+        for (int j = 0; j < S; ++j) p(i, a * S + j) = Number(next[j], ka + "[" + std::to_string(j) + "]");
       }
     }
     return p;
   }
 
-  const ptree& root() const { return root_; }
-
  private:
-  const ptree& root_;
+  const JsonValue& root_;
   std::string path_;
 };
 
@@ -169,37 +177,50 @@ std::string InstanceToJson(const SavedInstance& saved) {
 }
 
 SavedInstance InstanceFromJson(const std::string& text, const std::string& path) {
-  ptree root;
-  try {
-    std::istringstream in(text);
-    boost::property_tree::read_json(in, root);
-  } catch (const boost::property_tree::json_parser_error& e) {
-    throw std::invalid_argument(path + ":" + std::to_string(e.line()) +
-                                ": JSON syntax error: " + e.message());
-  }
+  const JsonValue root = ParseJson(text, path);
   const Reader r(root, path);
   const std::string format = r.String("format");
   if (format != "m3po-instance-1") {
     r.Fail("format", "must be \"m3po-instance-1\", got \"" + format + "\"");
   }
+  for (const auto& [key, value] : root.members) {
+    if (std::find(std::begin(kKeys), std::end(kKeys), key) == std::end(kKeys)) {
+      r.Fail(key, "is not a key of the instance format (docs/theory.md, \"Exact verifier\")");
+    }
+  }
   SavedInstance saved;
   saved.theorem = r.String("theorem");
   saved.form = r.String("form");
   saved.convention = r.String("convention");
-  if (root.find("ratio") != root.not_found()) saved.ratio = r.Scalar("ratio");
+  if (r.Has("ratio")) saved.ratio = r.Scalar("ratio");
   const double k = r.Scalar("k");
-  if (k != std::floor(k) || k < 1 || k > 1e6) r.Fail("k", "must be an integer >= 1");
+  if (k != std::floor(k) || k < 1 || k > kInstanceLimits.max_k) {
+    r.Fail("k", "must be an integer in [1, " + std::to_string(kInstanceLimits.max_k) + "], got " + Shortest(k));
+  }
   saved.instance.k = static_cast<int>(k);
   FiniteMdp& m = saved.instance.mdp;
   m.gamma = r.Scalar("gamma");
-  m.r_max = root.find("r_max") == root.not_found() ? 0.0 : r.Scalar("r_max");
+  if (!(m.gamma >= 0.0 && m.gamma <= kInstanceLimits.max_gamma)) {
+    r.Fail("gamma", "must be in [0, " + Shortest(kInstanceLimits.max_gamma) + "] (the exact evaluation runs about " +
+                        "log(1e-12) / log(gamma) steps), got " + Shortest(m.gamma));
+  }
+  m.r_max = r.Has("r_max") ? r.Scalar("r_max") : 0.0;
   // mu0 fixes S, the first row of pi fixes A.
-  const auto items = r.Array(r.Child(root, "mu0"), "mu0", -1);
+  const auto& items = r.Array(r.Child("mu0"), "mu0", -1);
+  if (static_cast<long>(items.size()) > kInstanceLimits.max_states) {
+    r.Fail("mu0", "has " + std::to_string(items.size()) + " states; at most " +
+                      std::to_string(kInstanceLimits.max_states) + " are checked exactly");
+  }
   const int S = static_cast<int>(items.size());
   m.mu0.resize(S);
-  for (int i = 0; i < S; ++i) m.mu0(i) = r.Number(*items[i], "mu0[" + std::to_string(i) + "]");
-  const auto pi_rows = r.Array(r.Child(root, "pi"), "pi", S);
-  const int A = static_cast<int>(r.Array(*pi_rows[0], "pi[0]", -1).size());
+  for (int i = 0; i < S; ++i) m.mu0(i) = r.Number(items[i], "mu0[" + std::to_string(i) + "]");
+  const auto& pi_rows = r.Array(r.Child("pi"), "pi", S);
+  const long actions = static_cast<long>(r.Array(pi_rows[0], "pi[0]", -1).size());
+  if (actions > kInstanceLimits.max_actions) {
+    r.Fail("pi[0]", "has " + std::to_string(actions) + " actions; at most " +
+                        std::to_string(kInstanceLimits.max_actions) + " are checked exactly");
+  }
+  const int A = static_cast<int>(actions);
   m.p = r.Kernel("p", S, A);
   m.p_theta = r.Kernel("p_theta", S, A);
   m.pi = r.Matrix("pi", S, A);
@@ -230,6 +251,16 @@ void SaveInstance(const SavedInstance& saved, const std::string& path) {
 }
 
 SavedInstance LoadInstance(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw std::runtime_error("cannot open instance file " + path + ": " +
+                             (std::filesystem::exists(path, ec) ? "not a regular file" : "it does not exist"));
+  }
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (ec || bytes > JsonLimits().max_bytes) {
+    throw std::runtime_error("cannot open instance file " + path + ": larger than the " +
+                             std::to_string(JsonLimits().max_bytes) + "-byte limit");
+  }
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot open instance file " + path);
   std::ostringstream text;

@@ -16,6 +16,16 @@
 
 namespace m3po::bounds {
 
+// What an instance file may ask of the exact verifier, checked when it is
+// read, before any work: beyond these a single check takes minutes or more.
+struct InstanceLimits {
+  int max_k = 1000;
+  double max_gamma = 0.9999;  // The evaluation horizon grows as log(1e-12) / log(gamma).
+  long max_states = 64;
+  long max_actions = 16;
+};
+inline constexpr InstanceLimits kInstanceLimits{};
+
 struct SavedInstance {
   Instance instance;
   // What the instance was saved as a counterexample to; empty when not one.
@@ -26,17 +36,19 @@ struct SavedInstance {
 // The JSON text of saved.
 std::string InstanceToJson(const SavedInstance& saved);
 
-// Parses text (path is used in messages only). Throws std::invalid_argument
-// naming the file, and the line for syntax errors or the key for missing,
-// mis-sized or invalid entries; the instance is validated (FiniteMdp::Validate).
+// Parses text (path is used in messages only) with the strict reader of
+// bounds/json.h. Throws std::invalid_argument naming the file, and the line and
+// column for syntax errors or the key for missing, unknown, mis-typed,
+// mis-sized, out-of-limit (kInstanceLimits) or invalid entries; the instance is
+// validated (FiniteMdp::Validate).
 SavedInstance InstanceFromJson(const std::string& text, const std::string& path);
 
 // Writes to path + ".tmp" and renames it over path, so a reader never sees a
 // half-written file. Throws std::runtime_error naming the path on I/O failure.
 void SaveInstance(const SavedInstance& saved, const std::string& path);
 
-// Reads and parses path; throws std::invalid_argument / std::runtime_error
-// naming the file.
+// Reads and parses path (a regular file of at most JsonLimits::max_bytes);
+// throws std::invalid_argument / std::runtime_error naming the file.
 SavedInstance LoadInstance(const std::string& path);
 
 }  // namespace m3po::bounds

@@ -194,8 +194,9 @@ void BoundInputs::Validate() const {
     msg << "gamma must be in [0, 1), got " << gamma;
     throw std::invalid_argument(msg.str());
   }
-  if (k < 1) {
-    throw std::invalid_argument("k must be an integer >= 1, got " + std::to_string(k));
+  if (k < 1 || k > kMaxBranchLength) {
+    throw std::invalid_argument("k must be an integer in [1, " + std::to_string(kMaxBranchLength) + "], got " +
+                                std::to_string(k));
   }
   CheckUnit("eps_m", eps_m);
   CheckUnit("eps_pi", eps_pi);

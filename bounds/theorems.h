@@ -35,11 +35,16 @@ std::string ToString(Form form);
 Theorem ParseTheorem(const std::string& text);
 Form ParseForm(const std::string& text);
 
+// The longest branch a bound is evaluated at. The series and tight forms sum
+// at least k terms and choosing k scans 1..k_max, so cost grows as k_max^2:
+// at 10,000 a tight-form choice takes about half a second.
+inline constexpr int kMaxBranchLength = 10000;
+
 // The quantities a bound is a function of. Fields a theorem does not use are
 // ignored by it (but still validated when set).
 struct BoundInputs {
   double gamma = 0.99;       // Discount, in [0, 1).
-  int k = 1;                 // Branch length (model rollout length), >= 1.
+  int k = 1;                 // Branch length (model rollout length), in [1, kMaxBranchLength].
   double eps_m = 0.0;        // Model error under pi_D (Definition 1), TV in [0, 1].
   double eps_pi = 0.0;       // Policy shift (Definition 2), TV in [0, 1].
   double eps_m_prime = 0.0;  // Model error under the current policy (Theorem 3/5), TV in [0, 1].

@@ -326,12 +326,13 @@ void VerifierSettings::Validate() const {
     throw std::invalid_argument(
         "forms: the depth-aware discrepancy has no published form; ask for series or tight");
   }
-  if (instances < 1) {
-    throw std::invalid_argument("instances must be >= 1, got " + std::to_string(instances));
+  if (instances < 1 || instances > kMaxInstances) {
+    throw std::invalid_argument("instances must be in [1, " + std::to_string(kMaxInstances) + "], got " +
+                                std::to_string(instances));
   }
-  if (!std::isfinite(budget_seconds) || budget_seconds < 0.0) {
+  if (!std::isfinite(budget_seconds) || budget_seconds < 0.0 || budget_seconds > kMaxBudgetSeconds) {
     std::ostringstream msg;
-    msg << "budget_seconds must be finite and >= 0, got " << budget_seconds;
+    msg << "budget_seconds must be in [0, " << kMaxBudgetSeconds << "], got " << budget_seconds;
     throw std::invalid_argument(msg.str());
   }
   if (patience < 1) {

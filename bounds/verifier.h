@@ -89,6 +89,9 @@ struct VerifierSettings {
   // Adversarial: instance evaluations per (statement, form), unless
   // budget_seconds > 0 limits it first; the last F - 1 of them (F forms of
   // the statement) re-check the other forms' worst instances.
+  // At most kMaxInstances (about 10 minutes per statement at ~17,000 instances/s).
+  static constexpr long kMaxInstances = 10'000'000;
+  static constexpr double kMaxBudgetSeconds = 86400.0;  // A day per (statement, form).
   long instances = 1000;
   double budget_seconds = 0.0;  // Adversarial: wall-clock budget per (statement, form), half per round; 0 = none.
   // Adversarial: local steps without improvement before a restart.

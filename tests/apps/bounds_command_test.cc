@@ -129,6 +129,12 @@ TEST(BoundsCommandTest, BadInputsFailClearly) {
       {"bounds --theorem depth --gamma 0.9999999 --k 1 --eps-pi 0.2 --eps-by-depth 0.1", "gamma must be <="},
       {"bounds --theorem deep --gamma 0.9 --k 1 --eps-pi 0.2", "depth, depth-per-step"},
       {"choose-k --theorem depth --gamma 0.9 --eps-pi 0.2 --eps-by-depth 0.1,0.2 --k-max 3", "k_max = 3"},
+      // Limits checked before any work, and the parser's own strictness.
+      {"bounds --theorem 3 --gamma 0.9 --k 20000 --eps-pi 0.2 --eps-m-prime 0.1", "k must be an integer in [1, 10000]"},
+      {"choose-k --theorem 3 --gamma 0.9 --eps-pi 0.2 --eps-m-prime 0.1 --k-max 2000000000",
+       "k_max must be an integer in [1, 10000]"},
+      {"bounds --theorem 3 --gamma 0.9 --k 3 --eps-pi 0.2 --eps-m-prime 0.1 stray", "too many positional options"},
+      {"bounds --theo 3 --gamma 0.9 --k 3 --eps-pi 0.2 --eps-m-prime 0.1", "unrecognised option '--theo'"},
   };
   for (const auto& c : cases) {
     const CommandResult r = RunM3po(c.args);

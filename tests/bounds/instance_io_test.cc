@@ -67,7 +67,7 @@ TEST(InstanceIoTest, ParsesTheDocumentedLayout) {
 }
 
 TEST(InstanceIoTest, ErrorsNameTheFileAndTheKeyOrLine) {
-  EXPECT_NE(std::string::npos, ErrorOf("{\n\"k\": 2,\n oops}").find("case.json:3: JSON syntax error"))
+  EXPECT_NE(std::string::npos, ErrorOf("{\n\"k\": 2,\n oops}").find("case.json:3:2: JSON expected a string key"))
       << ErrorOf("{\n\"k\": 2,\n oops}");
   std::string t = kValid;
   EXPECT_NE(std::string::npos,
@@ -78,7 +78,7 @@ TEST(InstanceIoTest, ErrorsNameTheFileAndTheKeyOrLine) {
             ErrorOf(t.replace(t.find("[[0.5, 0.5]]"), 12, "[[0.5]]")).find("key 'p_theta[0][0]': must have 2 entries"));
   t = kValid;
   EXPECT_NE(std::string::npos,
-            ErrorOf(t.replace(t.find("\"gamma\": 0.5"), 12, "\"gamma\": 1")).find("gamma must be in [0, 1)"));
+            ErrorOf(t.replace(t.find("\"gamma\": 0.5"), 12, "\"gamma\": 1")).find("key 'gamma': must be in [0, 0.9999]"));
   t = kValid;
   EXPECT_NE(std::string::npos, ErrorOf(t.replace(t.find("\"k\": 2"), 6, "\"k\": 0")).find("key 'k'"));
   t = kValid;
@@ -88,6 +88,42 @@ TEST(InstanceIoTest, ErrorsNameTheFileAndTheKeyOrLine) {
   EXPECT_NE(std::string::npos,
             ErrorOf(t.replace(t.find("m3po-instance-1"), 15, "other")).find("key 'format'"));
   EXPECT_THROW(LoadInstance("/nonexistent/instance.json"), std::runtime_error);
+}
+
+// What a hostile or careless file must not get through: each refused with the key named.
+TEST(InstanceIoTest, RefusesWhatTheFormatDoesNotAllow) {
+  const struct {
+    std::string from, to, error;
+  } cases[] = {
+      {"\"gamma\": 0.5", "\"gamma\": \"0.5\"", "key 'gamma': must be a number, is a string (\"0.5\")"},
+      {"\"gamma\": 0.5", "\"gamma\": 0.5, \"gamma\": 0.25", "duplicate key \"gamma\""},
+      {"\"gamma\": 0.5", "\"gamma\": 0.999999999999999", "key 'gamma': must be in [0, 0.9999]"},
+      {"\"gamma\": 0.5", "\"gamma\": 0.5, \"gama\": 0.5", "key 'gama': is not a key of the instance format"},
+      {"\"k\": 2", "\"k\": 1000000", "key 'k': must be an integer in [1, 1000]"},
+      {"\"k\": 2", "\"k\": 2.5", "key 'k': must be an integer"},
+      {"\"r\": [[1], [0]]", "\"r\": [[1], [1e-400]]", "number 1e-400 is outside the range of a double"},
+      {"\"r\": [[1], [0]]", "\"r\": [[1], [0],]", "expected a value, got ']'"},
+      {"\"format\": \"m3po-instance-1\"", "\"format\": 1", "key 'format': must be a string"},
+  };
+  for (const auto& c : cases) {
+    std::string t = kValid;
+    t.replace(t.find(c.from), c.from.size(), c.to);
+    EXPECT_NE(std::string::npos, ErrorOf(t).find(c.error)) << c.to << "\n" << ErrorOf(t);
+  }
+  EXPECT_NE(std::string::npos, ErrorOf("[1, 2]").find("case.json: must be a JSON object, is an array"));
+  std::string many_states = R"({"format": "m3po-instance-1", "k": 1, "gamma": 0.5, "mu0": [)";
+  for (int i = 0; i < 65; ++i) many_states += (i ? ", " : "") + std::string(i ? "0" : "1");
+  EXPECT_NE(std::string::npos, ErrorOf(many_states + "]}").find("key 'mu0': has 65 states; at most 64"));
+}
+
+TEST(InstanceIoTest, LoadRefusesDirectoriesAndDevices) {
+  EXPECT_THROW(LoadInstance(::testing::TempDir()), std::runtime_error);
+  try {
+    LoadInstance("/dev/zero");
+    ADD_FAILURE() << "/dev/zero was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string::npos, std::string(e.what()).find("cannot open instance file /dev/zero: not a regular file")) << e.what();
+  }
 }
 
 }  // namespace

@@ -80,6 +80,9 @@ TEST(EnvCommand, BadInputExitsNonZeroWithAClearMessage) {
   r = RunM3po("env rollout point-mass --policy greedy");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_TRUE(Contains(r.err, "--policy")) << r.err;
+  r = RunM3po("env rollout point-mass --seed -3");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(Contains(r.err, "option '--seed': '-3' is not a decimal integer")) << r.err;
   r = RunM3po("env frobnicate");
   EXPECT_NE(r.exit_code, 0);
   r = RunM3po("env info");
