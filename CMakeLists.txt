@@ -16,6 +16,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(M3PO_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(M3PO_BENCH "Build the benchmark programs in bench/" ON)
 option(M3PO_PYTHON "Build the Python module in python/ (needs pybind11 and numpy; skipped if missing)" ON)
+option(M3PO_FUZZ "Build the libFuzzer harnesses in fuzz/ (needs clang; `make fuzz`, docs/reliability.md)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
@@ -24,6 +25,15 @@ endif()
 include(cmake/simd.cmake)  # M3PO_SIMD: auto (AVX2+FMA when available), avx2, sse2
 if(M3PO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(M3PO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "M3PO_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
+  endif()
+  # Every library gets coverage instrumentation; the harnesses link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -42,6 +52,10 @@ add_subdirectory(envs)
 add_subdirectory(apps)
 if(M3PO_BENCH)
   add_subdirectory(bench)
+endif()
+
+if(M3PO_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 enable_testing()

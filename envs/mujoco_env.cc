@@ -314,9 +314,17 @@ void MujocoEnv::RestoreDerived(StateReader& r) {
   r.Doubles(data_->ctrl, model_->nu);
   r.Doubles(data_->qacc_warmstart, model_->nv);
   data_->time = time;
+  // MuJoCo's warning counters (a step compares their sum before and after):
+  // within int, and a count >= 0 no larger than a run could have raised.
   for (int i = 0; i < mjNWARNING; ++i) {
-    data_->warning[i].lastinfo = static_cast<int>(r.Int());
-    data_->warning[i].number = static_cast<int>(r.Int());
+    const int64_t lastinfo = r.Int(), number = r.Int();
+    if (lastinfo < std::numeric_limits<int>::min() || lastinfo > std::numeric_limits<int>::max() || number < 0 ||
+        number > kMaxWarningCount) {
+      throw std::invalid_argument("env '" + spec_.name + "': saved state: MuJoCo warning counter " +
+                                  std::to_string(i) + " out of range");
+    }
+    data_->warning[i].lastinfo = static_cast<int>(lastinfo);
+    data_->warning[i].number = static_cast<int>(number);
   }
   r.Tag("task");
   RestoreTask(r);  // May call RefreshConstants, which keeps the state just restored.

@@ -4,6 +4,8 @@
 // constants fresh.
 #pragma once
 
+#include <cstdint>
+
 #include <Eigen/Core>
 #include <string>
 #include <vector>
@@ -170,6 +172,10 @@ class MujocoEnv : public Env {
 
 // Largest |qpos|, |qvel| entry still considered sane; beyond it the episode ends.
 inline constexpr double kMaxStateMagnitude = 1e4;
+// Largest MuJoCo warning counter a saved state may hold: an episode ends at its
+// first warning and mj_resetData clears them, so real states hold a handful;
+// the cap keeps Warnings()'s sum of mjNWARNING counters far from overflow.
+inline constexpr int64_t kMaxWarningCount = 1000000;
 
 // Sum over bodies and components of clip(cfrc_ext, -clip, clip)^2 (the
 // references' contact costs before their weights); clip = infinity for none.

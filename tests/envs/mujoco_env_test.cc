@@ -6,8 +6,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <string>
+#include <vector>
 
+#include "envs/registry.h"
 #include "tests/envs/test_util.h"
 
 namespace m3po::envs {
@@ -210,6 +213,26 @@ TEST(MujocoEnv, SettingsValidateNamesTheParameter) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("switch_min_seconds"), std::string::npos) << e.what();
   }
+}
+
+// A fuzzer's finding (fuzz/fuzz_env_state.cc): halfcheetah's saved state with
+// MuJoCo warning counters near INT_MAX, whose sum overflowed in the next step.
+// Such a state is refused when restored.
+TEST(MujocoEnv, RestoreRefusesWarningCountersOutOfRange) {
+  std::ifstream in(std::string(M3PO_TEST_DATA_DIR) + "/fuzz/env_state-warning-counter-overflow", std::ios::binary);
+  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(bytes.size(), 1u);
+  ASSERT_EQ(1, bytes[0]);  // The harness's selector: halfcheetah.
+  auto env = MakeEnv("halfcheetah");
+  try {
+    env->RestoreState(std::vector<uint8_t>(bytes.begin() + 1, bytes.end()));
+    ADD_FAILURE() << "restored";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string::npos, std::string(e.what()).find("MuJoCo warning counter")) << e.what();
+  }
+  // A state it saved itself still restores.
+  env->Reset(3);
+  EXPECT_NO_THROW(env->RestoreState(env->SaveState()));
 }
 
 }  // namespace
