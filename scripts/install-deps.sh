@@ -12,6 +12,7 @@ packages=(
   gnuplot-nox libgnuplot-iostream-dev
   libxml2-utils
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do
