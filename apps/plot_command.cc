@@ -53,7 +53,7 @@ p::RenderSettings ReadRender(const po::variables_map& vm) {
   s.width = vm["width"].as<int>();
   s.height = vm["height"].as<int>();
   s.gnuplot = vm["gnuplot"].as<std::string>();
-  s.Validate();
+  p::CheckRenderTarget(vm["out"].as<std::string>(), s);  // A bad --out fails before any output.
   return s;
 }
 

@@ -147,6 +147,7 @@ int RunVerify(const Args& args) {
   s.budget_seconds = vm["budget-seconds"].as<double>();
   s.seed = vm["seed"].as<Seed>().value;
   const std::string out_dir = vm.count("out") ? vm["out"].as<std::string>() : "";
+  if (vm.count("out") && out_dir.empty()) throw std::invalid_argument("--out must name a directory, got ''");
   const std::vector<b::SummaryRow> rows = b::Verifier(s).Run();
 
   std::vector<std::string> worst(rows.size());

@@ -134,26 +134,34 @@ std::string FindExecutable(const std::string& name) {
   return "";
 }
 
-Rendered Render(const Figure& fig, const std::string& image_path, const RenderSettings& settings) {
+std::string CheckRenderTarget(const std::string& image_path, const RenderSettings& settings) {
   settings.Validate();
-  const ImageFormat format = FormatOf(image_path);
+  FormatOf(image_path);
   const fs::path image(image_path);
   const fs::path folder = image.has_parent_path() ? image.parent_path() : fs::path(".");
   std::error_code ec;
   if (!fs::is_directory(folder, ec)) {
     throw std::runtime_error("output folder '" + folder.string() + "' does not exist or is not a folder");
   }
-  const fs::path image_final = folder / image.filename();
-  fs::path data_final = image_final, script_final = image_final;
-  data_final.replace_extension(".csv");
-  script_final.replace_extension(".gp");
-
   const std::string exe = FindExecutable(settings.gnuplot);
   if (exe.empty()) {
     throw std::runtime_error("gnuplot executable '" + settings.gnuplot +
                              "' not found (install gnuplot-nox, or name it with --gnuplot)");
   }
+  return exe;
+}
 
+Rendered Render(const Figure& fig, const std::string& image_path, const RenderSettings& settings) {
+  const std::string exe = CheckRenderTarget(image_path, settings);
+  const ImageFormat format = FormatOf(image_path);
+  const fs::path image(image_path);
+  const fs::path folder = image.has_parent_path() ? image.parent_path() : fs::path(".");
+  const fs::path image_final = folder / image.filename();
+  fs::path data_final = image_final, script_final = image_final;
+  data_final.replace_extension(".csv");
+  script_final.replace_extension(".gp");
+
+  std::error_code ec;
   TempFile data(data_final, ""), script(script_final, ""), out(image_final, "");
   TempFile errors(image_final, ".err"), status(image_final, ".status");
   data.Write(fig.data);

@@ -52,6 +52,11 @@ struct Rendered {
 // Full path of the gnuplot executable, or "" when it cannot be found.
 std::string FindExecutable(const std::string& name);
 
+// What Render checks before writing anything: the settings, the extension, that
+// the output folder exists and that gnuplot can be found (its full path is
+// returned). Commands call it before their work, so a bad --out fails first.
+std::string CheckRenderTarget(const std::string& image_path, const RenderSettings& settings);
+
 // Writes fig's data and script beside image_path and runs gnuplot to draw the
 // image. Throws std::runtime_error, leaving none of the three files created or
 // changed, when the output folder does not exist or is not writable, gnuplot

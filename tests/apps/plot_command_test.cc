@@ -97,6 +97,10 @@ TEST(PlotCommandTest, MissingGnuplotOrFolderFailsAndWritesNothing) {
   r = RunM3po("plot bound --out " + dir.path() + "/missing/b.png");
   EXPECT_NE(0, r.exit_code);
   EXPECT_TRUE(Contains(r.err, "does not exist")) << r.err;
+  // Checked before the work: nothing is printed as if the plot were made.
+  r = RunM3po("plot contour --theorem 2 --out " + dir.path() + "/missing/c.png");
+  EXPECT_NE(0, r.exit_code);
+  EXPECT_EQ("", r.out);
   r = RunM3po("plot bound --out /proc/self/b.png");
   EXPECT_NE(0, r.exit_code);
   EXPECT_TRUE(Contains(r.err, "cannot write output folder")) << r.err;

@@ -82,6 +82,9 @@ TEST(VerifyCommandTest, BadInputExitsNonZeroWithAMessage) {
   r = RunM3po("verify --seed -1 --instances 1");
   EXPECT_NE(0, r.exit_code);
   EXPECT_TRUE(Contains(r.err, "option '--seed': '-1' is not a decimal integer in [0, 2^64)")) << r.err;
+  r = RunM3po("verify --instances 2 --out ''");
+  EXPECT_NE(0, r.exit_code);
+  EXPECT_TRUE(Contains(r.err, "--out must name a directory")) << r.err;
   r = RunM3po("verify --instance /dev/zero");
   EXPECT_NE(0, r.exit_code);
   EXPECT_TRUE(Contains(r.err, "cannot open instance file /dev/zero: not a regular file")) << r.err;
