@@ -4,6 +4,8 @@ add_library(m3po_agent_model
   dynamics_ensemble.cc
   dynamics_member.cc
   ensemble_rollout_model.cc
+  maml_model.cc
+  maml_network.cc
   meta_model.cc
   mlp_ensemble.cc
   oracle_model.cc
