@@ -5,6 +5,7 @@ add_library(m3po_agent_policy
   context_encoder.cc
   gru_context_encoder.cc
   meta_policy.cc
+  mppi.cc
   product_context_encoder.cc
   sac.cc
   squashed_gaussian.cc
