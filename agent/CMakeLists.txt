@@ -15,6 +15,7 @@ add_library(m3po_agent
   checkpoint.cc
   depth_probe.cc
   k_schedule.cc
+  l2a_controller.cc
   live_estimator.cc
   model_factory.cc
   policy_evaluation.cc

@@ -20,9 +20,10 @@ struct Algorithm {
   bool meta_model;  // That model reads the history (the GRU meta-model of section 6), else (o, a) only.
   Encoder encoder;
   std::string_view summary;
+  bool planner = false;  // Acts by MPC on its own meta-learned model, with no SAC policy (agent/l2a_controller.h).
 };
 
-inline constexpr std::array<Algorithm, 6> kAlgorithms = {{
+inline constexpr std::array<Algorithm, 7> kAlgorithms = {{
     {"m3po", true, true, Algorithm::Encoder::kGru,
      "Algorithm 2: meta-model + branched meta-rollouts + SAC with a recurrent context encoder"},
     {"m2po", true, false, Algorithm::Encoder::kGru, "M3PO with the non-adaptive MLP ensemble on (o, a) (A.13)"},
@@ -33,6 +34,9 @@ inline constexpr std::array<Algorithm, 6> kAlgorithms = {{
     {"sac", false, false, Algorithm::Encoder::kNone, "plain SAC, pi(a | o) (Haarnoja et al. 2018)"},
     {"mbpo", true, false, Algorithm::Encoder::kNone,
      "MBPO: MLP ensemble on (o, a) + branched rollouts + plain SAC (Janner et al. 2019)"},
+    {"l2a", false, false, Algorithm::Encoder::kNone,
+     "L2A / GrBAL: MAML-trained dynamics model adapted on the last M steps + MPPI (Nagabandi et al. 2019, A.10)",
+     true},
 }};
 
 // Other names accepted for an algorithm: `pearl` was pearl-rnn's name before

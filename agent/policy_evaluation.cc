@@ -34,10 +34,17 @@ PolicyEvaluator::PolicyEvaluator(const std::string& env_name, int episodes, cons
   rewards_.setZero(episodes);
 }
 
-EvaluationResult PolicyEvaluator::Run(Sac& policy, std::uint64_t seed) { return RunImpl(&policy, seed); }
+EvaluationResult PolicyEvaluator::Run(Sac& policy, std::uint64_t seed) {
+  const Actor actor = [&policy](const HistoryWindows& w, const Eigen::MatrixXf& obs, const std::vector<bool>&,
+                                std::mt19937_64& rng, Eigen::MatrixXf* actions) {
+    policy.Act(w, obs, /*deterministic=*/true, rng, actions);
+  };
+  return RunImpl(&actor, seed);
+}
+EvaluationResult PolicyEvaluator::Run(const Actor& actor, std::uint64_t seed) { return RunImpl(&actor, seed); }
 EvaluationResult PolicyEvaluator::RunRandom(std::uint64_t seed) { return RunImpl(nullptr, seed); }
 
-EvaluationResult PolicyEvaluator::RunImpl(Sac* policy, std::uint64_t seed) {
+EvaluationResult PolicyEvaluator::RunImpl(const Actor* actor, std::uint64_t seed) {
   const int n = static_cast<int>(envs_.size());
   const envs::EnvSpec& spec = envs_[0]->Spec();
   std::mt19937_64 rng(DeriveSeed(seed, 0xe7a1));
@@ -49,8 +56,8 @@ EvaluationResult PolicyEvaluator::RunImpl(Sac* policy, std::uint64_t seed) {
   Eigen::VectorXd action(spec.act_dim);
   int alive = n;
   while (alive > 0) {
-    if (policy) {
-      policy->Act(windows_, obs_, /*deterministic=*/true, rng, &actions_);
+    if (actor) {
+      (*actor)(windows_, obs_, live, rng, &actions_);
     } else {
       for (int i = 0; i < n; ++i) {
         for (int d = 0; d < spec.act_dim; ++d) {

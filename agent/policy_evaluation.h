@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -24,6 +25,11 @@ struct EvaluationResult {
 
 class PolicyEvaluator {
  public:
+  // Writes every live row's action (n x act_dim) from its window and
+  // observation; rows with live[i] false have ended and may be skipped.
+  using Actor = std::function<void(const HistoryWindows& windows, const Eigen::MatrixXf& obs,
+                                   const std::vector<bool>& live, std::mt19937_64& rng, Eigen::MatrixXf* actions)>;
+
   // episodes >= 1 env instances of env_name are created once.
   PolicyEvaluator(const std::string& env_name, int episodes, const WindowLayout& layout);
 
@@ -31,12 +37,14 @@ class PolicyEvaluator {
   // DeriveSeed(seed, i). Uses only its own generator (deterministic actions
   // draw nothing), so it does not disturb the training stream.
   EvaluationResult Run(Sac& policy, std::uint64_t seed);
+  // Same with another controller (l2a's planner); rng is the evaluator's own.
+  EvaluationResult Run(const Actor& actor, std::uint64_t seed);
   // Same, with actions drawn uniformly inside the bounds (the random-policy
   // reference of the end-to-end test).
   EvaluationResult RunRandom(std::uint64_t seed);
 
  private:
-  EvaluationResult RunImpl(Sac* policy, std::uint64_t seed);
+  EvaluationResult RunImpl(const Actor* actor, std::uint64_t seed);
 
   std::vector<std::unique_ptr<envs::Env>> envs_;
   WindowLayout layout_;

@@ -114,6 +114,22 @@ struct EncodedSection {
 template <typename Encode, typename Decode>
 EncodedSection(Encode, Decode) -> EncodedSection<Encode, Decode>;
 
+// l2a's model and the current episode's MPPI plan.
+struct L2aSection {
+  L2aController& controller;
+  Eigen::MatrixXf& nominal;
+  void Save(BinaryWriter& w) const {
+    w.String(controller.model().EncodeState());
+    w.Vector(std::vector<float>(nominal.data(), nominal.data() + nominal.size()));
+  }
+  void Load(BinaryReader& r) {
+    controller.model().DecodeState(r.String(), "l2a model");
+    const std::vector<float> plan = r.Vector<float>();
+    if (static_cast<long>(plan.size()) != nominal.size()) r.Fail("l2a plan has the wrong size");
+    nominal = Eigen::Map<const Eigen::MatrixXf>(plan.data(), nominal.rows(), nominal.cols());
+  }
+};
+
 }  // namespace
 
 bool IsEpsMHoldout(long step, double share) {
@@ -133,7 +149,10 @@ Trainer::Trainer(const TrainerSettings& settings, const std::string& out_dir, bo
       schedule_(KSchedule::Parse(settings.k_schedule)),
       env_(envs::MakeEnv(settings.env)),
       // Without a context encoder or meta-model nothing reads the history: one-step windows.
-      layout_(LayoutOf(*env_, UsesHistory() ? settings.history_length : 1)),
+      // l2a's window is the M steps its model adapts on.
+      layout_(LayoutOf(*env_, FindAlgorithm(settings.algo).planner ? settings.l2a.model.past
+                              : UsesHistory()                       ? settings.history_length
+                                                                    : 1)),
       d_env_(layout_),
       d_model_(d_env_, ModelCapacity(settings, schedule_)),
       log_(out_dir + "/progress.csv"),
@@ -157,6 +176,12 @@ Trainer::Trainer(const TrainerSettings& settings, const std::string& out_dir, bo
     estimator_ = std::make_unique<LiveEstimator>(layout_, env_->Spec().action_low, env_->Spec().action_high,
                                                  MakeSacSettings(settings_).policy, settings_,
                                                  DeriveSeed(settings_.seed, 4), DeriveSeed(settings_.seed, 5));
+  }
+  if (FindAlgorithm(settings_.algo).planner) {
+    l2a_ = std::make_unique<L2aController>(settings_.l2a, layout_, env_->Spec().action_low, env_->Spec().action_high,
+                                           DeriveSeed(settings_.seed, 6));
+    l2a_->ResetNominal(&nominal_);
+    eval_nominals_.assign(settings_.eval_episodes, nominal_);
   }
   evaluator_ = std::make_unique<PolicyEvaluator>(settings_.env, settings_.eval_episodes, layout_);
   batch_.Resize(layout_, settings_.batch_size);
@@ -213,6 +238,7 @@ void Trainer::StartEpisode() {
   ++episodes_started_;
   d_env_.BeginEpisode(o0.cast<float>());
   episode_open_ = true;
+  if (l2a_) l2a_->ResetNominal(&nominal_);
 }
 
 void Trainer::Run(std::ostream* status, int max_epochs) {
@@ -245,7 +271,8 @@ void Trainer::RunEpoch(std::ostream* status) {
 void Trainer::EnvStep() {
   const long start_updates = std::max<long>(settings_.random_steps, settings_.batch_size);
   // Algorithm 2, line 3, refit every model_train_every steps as MBPO does.
-  if (model_ && samples() >= start_updates && (!model_fitted_ || since_fit_ >= settings_.model_train_every)) {
+  if ((model_ || l2a_) && samples() >= start_updates &&
+      (!model_fitted_ || since_fit_ >= settings_.model_train_every)) {
     FitModel();
     since_fit_ = 0;
     since_rollout_ = settings_.rollout_every;  // Fresh rollouts from the refitted model.
@@ -260,6 +287,10 @@ void Trainer::EnvStep() {
       std::uniform_real_distribution<double> u(spec.action_low(d), spec.action_high(d));
       env_action_(d) = u(rng_);
     }
+  } else if (l2a_) {
+    d_env_.FillWindow(e, t, act_window_, 0);
+    l2a_->Act(act_window_, 0, d_env_.Observation(e, t), &nominal_, rng_, &plan_action_);
+    env_action_ = plan_action_.cast<double>();
   } else {
     d_env_.FillWindow(e, t, act_window_, 0);
     act_obs_.row(0) = d_env_.Observation(e, t).transpose();
@@ -282,7 +313,7 @@ void Trainer::EnvStep() {
     times_.rollouts += Seconds(t0);
   }
   // Lines 10-12: G policy updates.
-  if (samples() >= start_updates) {
+  if (!l2a_ && samples() >= start_updates) {
     t0 = std::chrono::steady_clock::now();
     PolicyUpdates(settings_.policy_updates_per_step);
     times_.policy += Seconds(t0);
@@ -311,12 +342,13 @@ void Trainer::ExtendEpsMSplit() {
 void Trainer::FitModel() {
   const auto t0 = std::chrono::steady_clock::now();
   ExtendEpsMSplit();
-  const ModelFitStats stats = model_->Fit(d_env_, fit_steps_, rng_);
+  // l2a: GrBAL's meta-training on all of D_env (it restores its own parameters on a non-finite step).
+  const ModelFitStats stats = l2a_ ? l2a_->model().MetaTrain(d_env_, rng_) : model_->Fit(d_env_, fit_steps_, rng_);
   if (!stats.finite) {
     ++nan_events_;
     ++consecutive_failures_;
     Event("model fit produced non-finite losses or parameters; restored the last good model");
-    model_->DecodeState(last_good_model_, "last good model");
+    if (model_) model_->DecodeState(last_good_model_, "last good model");
     if (consecutive_failures_ >= settings_.max_nan_failures) {
       throw std::runtime_error("training stopped: " + std::to_string(consecutive_failures_) +
                                " non-finite updates in a row (see " + dir_ + "/events.log); the checkpoint of epoch " +
@@ -326,7 +358,7 @@ void Trainer::FitModel() {
     consecutive_failures_ = 0;
     fit_stats_ = stats;
     model_fitted_ = true;
-    last_good_model_ = model_->EncodeState();
+    if (model_) last_good_model_ = model_->EncodeState();
   }
   times_.model += Seconds(t0);
 }
@@ -393,7 +425,21 @@ void Trainer::PolicyUpdates(int count) {
 
 void Trainer::Evaluate() {
   const long index = samples() / settings_.eval_every;
-  const EvaluationResult res = evaluator_->Run(*sac_, DeriveSeed(settings_.seed, 2000000 + index));
+  const std::uint64_t seed = DeriveSeed(settings_.seed, 2000000 + index);
+  const EvaluationResult res = l2a_ ? evaluator_->Run(
+                                          [this](const HistoryWindows& w, const Eigen::MatrixXf& obs,
+                                                 const std::vector<bool>& live, std::mt19937_64& rng,
+                                                 Eigen::MatrixXf* actions) {
+                                            for (int i = 0; i < w.rows(); ++i) {
+                                              if (!live[i]) continue;
+                                              if (w.length(i) == 0) l2a_->ResetNominal(&eval_nominals_[i]);
+                                              l2a_->Act(w, i, obs.row(i).transpose(), &eval_nominals_[i], rng,
+                                                        &plan_action_);
+                                              actions->row(i) = plan_action_.transpose();
+                                            }
+                                          },
+                                          seed)
+                                    : evaluator_->Run(*sac_, seed);
   ProgressRow row;
   row.samples = samples();
   row.epoch = epoch_;
@@ -467,6 +513,11 @@ void Trainer::VisitState(Archive& a) {
     a.Section(model);
   }
   if (estimator_) a.Section(*estimator_);
+  if (l2a_) {
+    a.Tag("l2a");
+    L2aSection l2a{*l2a_, nominal_};
+    a.Section(l2a);
+  }
   a.Section(log_);
   a.Tag("end");
 }

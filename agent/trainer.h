@@ -3,7 +3,8 @@
 //   m2po   the same with the non-adaptive MLP ensemble (A.13);
 //   pearl  no model: SAC with the context encoder on D_env only;
 //   sac    no model, no context encoder: SAC's pi(a | o) on D_env;
-//   mbpo   m2po's MLP ensemble and rollouts with sac's policy (MBPO).
+//   mbpo   m2po's MLP ensemble and rollouts with sac's policy (MBPO);
+//   l2a    no SAC: MPPI on a MAML dynamics model adapted to the last M steps (GrBAL).
 // One run lives in one directory: config.ini (resolved settings, written at
 // start), progress.csv (docs/logs.md), checkpoint.bin (every epoch, atomic)
 // and events.log (non-finite updates and restores). docs/trainer.md has the
@@ -24,6 +25,7 @@
 #include "agent/depth_probe.h"
 #include "agent/data/episode_store.h"
 #include "agent/k_schedule.h"
+#include "agent/l2a_controller.h"
 #include "agent/live_estimator.h"
 #include "agent/model/rollout_model.h"
 #include "agent/policy_evaluation.h"
@@ -119,6 +121,7 @@ class Trainer {
   ProgressLog log_;
   std::mt19937_64 rng_;           // The training stream: actions, samples, rollouts, updates.
   std::unique_ptr<LiveEstimator> estimator_;  // Null for the algorithms without a model.
+  std::unique_ptr<L2aController> l2a_;        // Acts instead of sac_ for l2a; null otherwise.
   Estimates no_estimates_;
 
   // Loop state (all checkpointed).
@@ -135,6 +138,7 @@ class Trainer {
   double last_return_ = kNotMeasured;
   int consecutive_failures_ = 0;
   double wall_offset_ = 0;  // Seconds of earlier sessions of this run.
+  Eigen::MatrixXf nominal_;  // l2a: the MPPI plan of the current episode.
   std::string last_good_sac_, last_good_model_;
   // D_env steps the model fits on / eps_m is measured on: derived from D_env (rebuilt after a
   // resume), extended to its new steps by ExtendEpsMSplit before each use.
@@ -146,6 +150,8 @@ class Trainer {
   HistoryWindows act_window_;
   Eigen::MatrixXf act_obs_, act_action_;
   Eigen::VectorXd env_action_;
+  Eigen::VectorXf plan_action_;
+  std::vector<Eigen::MatrixXf> eval_nominals_;  // l2a: one MPPI plan per evaluation episode.
   TransitionBatch batch_;
   std::vector<StepIndex> env_rows_;    // a policy batch's rows drawn from D_env,
   std::vector<BranchStep> model_rows_;  // and from D_model.

@@ -150,6 +150,7 @@ void TrainerSettings::Validate() const {
   AtLeast("model_max_epochs", model_max_epochs, 1);
   AtLeast("model_fit_rows", model_fit_rows, 1);
   Within("eps_m_holdout", eps_m_holdout, 0.0, 0.5);
+  l2a.Validate();
   Within("eps_resolution", eps_resolution, 1e-9, 1e9);
   if (eps_resolution_per_std != 0 && eps_resolution_per_std != 1) {
     Range("eps_resolution_per_std", "0 or 1", std::to_string(eps_resolution_per_std));

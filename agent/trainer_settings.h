@@ -6,12 +6,14 @@
 #include <string>
 #include <vector>
 
+#include "agent/l2a_controller.h"
+
 namespace m3po::agent {
 
 struct TrainerSettings {
   // Run.
   std::string env = "point-mass";       // envs::MakeEnv name.
-  std::string algo = "m3po";            // agent/algorithm.h: m3po | m2po | pearl-rnn | pearl-vanilla | sac | mbpo.
+  std::string algo = "m3po";            // agent/algorithm.h: m3po | m2po | pearl-rnn | pearl-vanilla | sac | mbpo | l2a.
   std::string k_schedule = "fixed:1";   // KSchedule spec; Table 1 uses k = 1 for most envs.
   unsigned long seed = 0;               // The one base seed; every generator derives from it.
   int threads = 0;                      // OpenMP threads of the model fit and the policy update (0: all cores); results do not depend on it.
@@ -65,6 +67,10 @@ struct TrainerSettings {
   int eps_resolution_per_std = 0;       // ... in target units (0), or s times each output's std over D_env (1):
                                         // with many outputs of different scales (MuJoCo) a fixed s saturates TV at 1.
 
+  // L2A (--algo l2a): its model, meta-training and planner (agent/l2a_controller.h); the loop's
+  // random-steps and model-train-every apply, the SAC and model settings above do not.
+  L2aSettings l2a;
+
   // Safety.
   int max_nan_failures = 5;             // Consecutive non-finite updates tolerated before the run stops.
 
@@ -78,7 +84,7 @@ struct TrainerSettings {
 template <typename Visitor>
 void VisitSettings(TrainerSettings& s, Visitor&& v) {
   v("env", s.env, "environment name (m3po env list)");
-  v("algo", s.algo, "m3po | m2po | pearl-rnn | pearl-vanilla | sac | mbpo (docs/trainer.md; pearl = pearl-rnn)");
+  v("algo", s.algo, "m3po | m2po | pearl-rnn | pearl-vanilla | sac | mbpo | l2a (docs/trainer.md; pearl = pearl-rnn)");
   v("k-schedule", s.k_schedule, "fixed:K | linear:x,y,a,b | m3po-h:a,b | bound[:theorem=3|7|depth,form=tight,kmax=N,every=E]");
   v("seed", s.seed, "base seed of every generator");
   v("threads", s.threads, "OpenMP threads of the model fit and the policy update, 0 = all cores (results do not depend on it)");
@@ -122,6 +128,22 @@ void VisitSettings(TrainerSettings& s, Visitor&& v) {
   v("eps-resolution", s.eps_resolution, "resolution s of the smoothed-TV model errors (eps_m, eps_m', E_j), > 0");
   v("eps-resolution-per-std", s.eps_resolution_per_std,
     "0: s in target units; 1: s times each output's standard deviation over D_env");
+  v("l2a-hidden", s.l2a.model.hidden, "l2a: hidden widths of the MAML dynamics model, e.g. 128,128");
+  v("l2a-activation", s.l2a.model.activation, "l2a: relu | tanh");
+  v("l2a-inner-lr", s.l2a.model.inner_lr, "l2a: alpha, the inner (adaptation) step's learning rate");
+  v("l2a-lr", s.l2a.model.lr, "l2a: Adam learning rate of the meta-objective");
+  v("l2a-meta-batch-size", s.l2a.model.meta_batch_size, "l2a: trajectory segments per meta-gradient step");
+  v("l2a-past", s.l2a.model.past, "l2a: M, past transitions the model adapts on");
+  v("l2a-future", s.l2a.model.future, "l2a: K, following transitions of the meta-training loss");
+  v("l2a-max-epochs", s.l2a.model.max_epochs, "l2a: cap on meta-training epochs per refit (early stopping usually stops sooner)");
+  v("l2a-valid-split", s.l2a.model.valid_split, "l2a: share of episodes held out for early stopping, in [0, 1)");
+  v("l2a-persistence", s.l2a.model.persistence, "l2a: persistence of the validation loss's rolling average, in [0, 1)");
+  v("l2a-first-order", s.l2a.model.first_order, "l2a: 1 first-order MAML, 0 second order (through the inner step)");
+  v("l2a-mppi-samples", s.l2a.mppi.samples, "l2a: N, MPPI action sequences per step");
+  v("l2a-mppi-horizon", s.l2a.mppi.horizon, "l2a: H, MPPI planning horizon in steps");
+  v("l2a-mppi-temperature", s.l2a.mppi.temperature, "l2a: MPPI lambda, in units of the sampled returns' std, > 0");
+  v("l2a-mppi-noise", s.l2a.mppi.noise, "l2a: MPPI perturbation std as a share of half the action range");
+  v("l2a-mppi-discount", s.l2a.mppi.discount, "l2a: discount of the planned return, in (0, 1]");
   v("max-nan-failures", s.max_nan_failures, "consecutive non-finite updates before the run stops");
 }
 

@@ -63,7 +63,7 @@ int RunTrain(const Args& args) {
   desc.add(hyper);
   po::variables_map vm;
   if (!ParseOrHelp(args, desc,
-                   "m3po train --env NAME --algo m3po|m2po|pearl-rnn|pearl-vanilla|sac|mbpo [--k-schedule S] [--epochs N] [--seed S] "
+                   "m3po train --env NAME --algo m3po|m2po|pearl-rnn|pearl-vanilla|sac|mbpo|l2a [--k-schedule S] [--epochs N] [--seed S] "
                    "[--config FILE] --out DIR\n       m3po train --resume DIR",
                    vm, std::cout)) {
     return 0;

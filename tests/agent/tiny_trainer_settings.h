@@ -27,6 +27,13 @@ inline TrainerSettings TinyPointMass(const std::string& algo) {
   s.model_batch_size = 32;
   s.model_max_epochs = 3;
   s.threads = 1;
+  s.l2a.model.hidden = {16};
+  s.l2a.model.meta_batch_size = 4;
+  s.l2a.model.past = 8;
+  s.l2a.model.future = 8;
+  s.l2a.model.max_epochs = 3;
+  s.l2a.mppi.samples = 32;
+  s.l2a.mppi.horizon = 5;
   return s;
 }
 

@@ -114,7 +114,7 @@ TEST(TrainerTest, OracleModelRunResumesIdentically) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Algos, ResumeTest,
-                         ::testing::Values("pearl", "pearl-vanilla", "m3po", "m2po", "sac", "mbpo"));
+                         ::testing::Values("pearl", "pearl-vanilla", "m3po", "m2po", "sac", "mbpo", "l2a"));
 
 // The model fit, the elites' predictions, a batch's sampling and the policy
 // update split their work over threads without changing a bit.
