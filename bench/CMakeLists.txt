@@ -17,3 +17,7 @@ target_compile_definitions(trainer_bench PRIVATE M3PO_SAC_BENCH_TORCH="${CMAKE_C
 add_executable(sac_bench sac_bench.cc)
 target_link_libraries(sac_bench PRIVATE m3po_agent)
 target_compile_definitions(sac_bench PRIVATE M3PO_SAC_BENCH_TORCH="${CMAKE_CURRENT_SOURCE_DIR}/sac_bench_torch.py")
+# L2A: one MPPI action and one MAML meta-gradient at halfcheetah sizes, beside PyTorch (docs/performance.md).
+add_executable(l2a_bench l2a_bench.cc)
+target_link_libraries(l2a_bench PRIVATE m3po_agent)
+target_compile_definitions(l2a_bench PRIVATE M3PO_L2A_BENCH_TORCH="${CMAKE_CURRENT_SOURCE_DIR}/l2a_bench_torch.py")
