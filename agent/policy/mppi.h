@@ -1,7 +1,7 @@
 // Model predictive path integral control (Williams et al. 2015, "Model
 // Predictive Path Integral Control using Covariance Variable Importance
-// Sampling"; Williams et al. 2017, Algorithm 2), the planner of L2A as the
-// M3PO paper ran it (A.10). At every step: perturb the nominal action
+// Sampling"), the planner of L2A as the M3PO paper ran it (A.10). At every
+// step: perturb the nominal action
 // sequence with N Gaussian sequences over a horizon of H steps, roll each out
 // through a batched model from the current observation, and replace the
 // nominal by the exponentially return-weighted average of the sequences,

@@ -29,7 +29,7 @@ struct SweepFile {
 
   // [grid]: the runs are the product envs x algos x k_schedules x seeds.
   std::vector<std::string> envs;
-  std::vector<std::string> algos;        // agent/algorithm.h: m3po | m2po | pearl | sac | mbpo.
+  std::vector<std::string> algos;        // agent/algorithm.h: m3po | m2po | pearl-rnn | pearl-vanilla | sac | mbpo | l2a.
   std::vector<std::string> k_schedules;  // `m3po train --k-schedule` specs.
   std::vector<long> seeds;
   int epochs = 0;                        // Budget N of every run, in [1, 1000000].
