@@ -39,8 +39,14 @@ TEST(TrainerSettingsTest, ValidateNamesTheParameter) {
   s.gamma = 1.0;
   EXPECT_NE(ErrorOf([&] { s.Validate(); }).find("gamma"), std::string::npos);
   s = TrainerSettings();
-  s.algo = "l2a";
+  s.algo = "grbal";  // l2a's other name, not one the table accepts.
   EXPECT_NE(ErrorOf([&] { s.Validate(); }).find("algo"), std::string::npos);
+  s = TrainerSettings();
+  s.l2a.mppi.horizon = 0;
+  EXPECT_NE(ErrorOf([&] { s.Validate(); }).find("l2a-mppi-horizon"), std::string::npos);
+  s = TrainerSettings();
+  s.l2a.model.past = 0;
+  EXPECT_NE(ErrorOf([&] { s.Validate(); }).find("l2a-past"), std::string::npos);
   s = TrainerSettings();
   s.elites = 9;
   EXPECT_NE(ErrorOf([&] { s.Validate(); }).find("elites"), std::string::npos);
