@@ -48,7 +48,7 @@ TEST(TrainCommandTest, TrainsWritesTheRunDirectoryAndResumes) {
 }
 
 TEST(TrainCommandTest, BadInputExitsNonZeroNamingTheProblem) {
-  auto r = RunM3po("train --env point-mass --algo l2a --out " + Dir("bad1"));
+  auto r = RunM3po("train --env point-mass --algo grbal --out " + Dir("bad1"));  // l2a exists; grbal does not.
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("algo"), std::string::npos) << r.err;
   r = RunM3po("train --env point-mass --k-schedule linear:5,1,0,10 --out " + Dir("bad2"));
