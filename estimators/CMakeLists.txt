@@ -6,6 +6,7 @@ add_library(m3po_estimators
   gaussian.cc
   model_error.cc
   policy_shift.cc
+  uniform_policy.cc
   reward_error.cc
   slope.cc
   summary.cc

@@ -8,14 +8,6 @@
 namespace m3po::estimators {
 namespace {
 
-void CheckOutput(Eigen::Index size, Eigen::Index rows, const char* name) {
-  if (size != rows) {
-    std::ostringstream msg;
-    msg << name << " must have one entry per row (" << rows << "), got " << size;
-    throw std::invalid_argument(msg.str());
-  }
-}
-
 void CheckFour(const MatrixRef& mean_p, const MatrixRef& log_std_p, const MatrixRef& mean_q,
                const MatrixRef& log_std_q) {
   CheckSameShape(mean_p, "mean_p", log_std_p, "log_std_p");
@@ -29,6 +21,23 @@ double CdfDiff(double x, double mu_p, double sigma_p, double mu_q, double sigma_
 }
 
 }  // namespace
+
+void CheckOutput(Eigen::Index size, Eigen::Index rows, const char* name) {
+  if (size != rows) {
+    std::ostringstream msg;
+    msg << name << " must have one entry per row (" << rows << "), got " << size;
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+void CheckMonteCarloOutputs(Eigen::Index rows, Eigen::Index tv_size, Eigen::Index std_error_size, int samples) {
+  CheckOutput(tv_size, rows, "tv");
+  CheckOutput(std_error_size, rows, "std_error");
+  if (samples < 2) {
+    throw std::invalid_argument("samples must be an integer >= 2 (Monte Carlo draws per row), got " +
+                                std::to_string(samples));
+  }
+}
 
 double NormalCdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
 
@@ -161,12 +170,7 @@ void TvMonteCarloRows(const MatrixRef& mean_p, const MatrixRef& log_std_p,
                       std::mt19937_64& rng, Eigen::Ref<Eigen::VectorXd> tv,
                       Eigen::Ref<Eigen::VectorXd> std_error) {
   CheckFour(mean_p, log_std_p, mean_q, log_std_q);
-  CheckOutput(tv.size(), mean_p.rows(), "tv");
-  CheckOutput(std_error.size(), mean_p.rows(), "std_error");
-  if (samples < 2) {
-    throw std::invalid_argument("samples must be an integer >= 2 (Monte Carlo draws per row), got " +
-                                std::to_string(samples));
-  }
+  CheckMonteCarloOutputs(mean_p.rows(), tv.size(), std_error.size(), samples);
   std::normal_distribution<double> normal(0.0, 1.0);
   const Eigen::Index dims = mean_p.cols();
   // Per-row affine maps z -> (x_p - mu_q) / sigma_q and z -> (x_q - mu_p) / sigma_p,

@@ -34,6 +34,10 @@ double TvGaussian1d(double mu_p, double sigma_p, double mu_q, double sigma_q);
 void CheckSameShape(const MatrixRef& a, const char* a_name, const MatrixRef& b,
                     const char* b_name);
 void CheckFinite(const MatrixRef& a, const char* name);
+// Throws std::invalid_argument naming the output unless size == rows.
+void CheckOutput(Eigen::Index size, Eigen::Index rows, const char* name);
+// The Monte Carlo TV functions' outputs (one entry per row each) and samples >= 2.
+void CheckMonteCarloOutputs(Eigen::Index rows, Eigen::Index tv_size, Eigen::Index std_error_size, int samples);
 
 // Per row: KL(p || q), summed over dimensions.
 void KlRows(const MatrixRef& mean_p, const MatrixRef& log_std_p, const MatrixRef& mean_q,

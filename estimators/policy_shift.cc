@@ -1,9 +1,24 @@
 #include "estimators/policy_shift.h"
 
+#include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
+
+#include "estimators/uniform_policy.h"
 
 namespace m3po::estimators {
+namespace {
+
+// The rows of m listed in rows, in order.
+Eigen::MatrixXd Rows(const MatrixRef& m, const std::vector<Eigen::Index>& rows) {
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(rows.size()), m.cols());
+  for (size_t i = 0; i < rows.size(); ++i) out.row(static_cast<Eigen::Index>(i)) = m.row(rows[i]);
+  return out;
+}
+
+}  // namespace
 
 void PolicyShiftSettings::Validate() const {
   if (!(quantile > 0.0 && quantile < 1.0)) {
@@ -20,22 +35,56 @@ void PolicyShiftSettings::Validate() const {
 PolicyShiftEstimate EstimatePolicyShift(const MatrixRef& mean_pi, const MatrixRef& log_std_pi,
                                         const MatrixRef& mean_d, const MatrixRef& log_std_d,
                                         const PolicyShiftSettings& settings, std::mt19937_64& rng) {
+  return EstimatePolicyShiftToCollectors(mean_pi, log_std_pi, mean_d, log_std_d,
+                                         Eigen::VectorXi::Zero(mean_pi.rows()), settings, rng);
+}
+
+PolicyShiftEstimate EstimatePolicyShiftToCollectors(const MatrixRef& mean_pi, const MatrixRef& log_std_pi,
+                                                    const MatrixRef& mean_c, const MatrixRef& log_std_c,
+                                                    const Eigen::Ref<const Eigen::VectorXi>& uniform,
+                                                    const PolicyShiftSettings& settings, std::mt19937_64& rng) {
   settings.Validate();
   CheckSameShape(mean_pi, "mean_pi", log_std_pi, "log_std_pi");
-  CheckSameShape(mean_pi, "mean_pi", mean_d, "mean_d");
-  CheckSameShape(mean_pi, "mean_pi", log_std_d, "log_std_d");
+  CheckSameShape(mean_pi, "mean_pi", mean_c, "mean_d");
+  CheckSameShape(mean_pi, "mean_pi", log_std_c, "log_std_d");
+  CheckOutput(uniform.size(), mean_pi.rows(), "uniform");
+  std::vector<Eigen::Index> gauss, unif;
+  for (Eigen::Index i = 0; i < mean_pi.rows(); ++i) (uniform(i) != 0 ? unif : gauss).push_back(i);
   const Eigen::Index n = mean_pi.rows();
-  Eigen::VectorXd a(n), b(n);
+  Eigen::VectorXd kl(n), lower(n), upper(n), tv(n), se(n);
+  if (!gauss.empty()) {
+    const Eigen::MatrixXd mp = Rows(mean_pi, gauss), lp = Rows(log_std_pi, gauss);
+    const Eigen::MatrixXd mc = Rows(mean_c, gauss), lc = Rows(log_std_c, gauss);
+    const Eigen::Index g = mp.rows();
+    Eigen::VectorXd a(g), b(g), c(g), d(g), e(g);
+    // Definition 2 writes D_TV(pi_D || pi_phi); KL in the same order.
+    KlRows(mc, lc, mp, lp, a);
+    TvBoundsRows(mc, lc, mp, lp, b, c);
+    TvMonteCarloRows(mc, lc, mp, lp, settings.mc_samples, rng, d, e);
+    for (Eigen::Index i = 0; i < g; ++i) {
+      const Eigen::Index r = gauss[static_cast<size_t>(i)];
+      kl(r) = a(i), lower(r) = b(i), upper(r) = c(i), tv(r) = d(i), se(r) = e(i);
+    }
+  }
+  if (!unif.empty()) {
+    const Eigen::MatrixXd mp = Rows(mean_pi, unif), lp = Rows(log_std_pi, unif);
+    const Eigen::Index u = mp.rows();
+    Eigen::VectorXd a(u), d(u), e(u);
+    KlUniformRows(mp, lp, a);
+    TvUniformMonteCarloRows(mp, lp, settings.mc_samples, rng, d, e);
+    for (Eigen::Index i = 0; i < u; ++i) {
+      const Eigen::Index r = unif[static_cast<size_t>(i)];
+      kl(r) = a(i), tv(r) = d(i), se(r) = e(i);
+      lower(r) = 0.0;
+      upper(r) = std::min({1.0, std::sqrt(0.5 * a(i)), std::sqrt(-std::expm1(-a(i)))});
+    }
+  }
   PolicyShiftEstimate out;
-  // Definition 2 writes D_TV(pi_D || pi_phi); KL in the same order.
-  KlRows(mean_d, log_std_d, mean_pi, log_std_pi, a);
-  out.kl = Summarize(a, settings.quantile);
-  TvBoundsRows(mean_d, log_std_d, mean_pi, log_std_pi, a, b);
-  out.tv_lower = Summarize(a, settings.quantile);
-  out.tv_upper = Summarize(b, settings.quantile);
-  TvMonteCarloRows(mean_d, log_std_d, mean_pi, log_std_pi, settings.mc_samples, rng, a, b);
-  out.tv = Summarize(a, settings.quantile);
-  out.mc_max_std_error = b.maxCoeff();
+  out.kl = Summarize(kl, settings.quantile);
+  out.tv_lower = Summarize(lower, settings.quantile);
+  out.tv_upper = Summarize(upper, settings.quantile);
+  out.tv = Summarize(tv, settings.quantile);
+  out.mc_max_std_error = se.maxCoeff();
   return out;
 }
 

@@ -45,4 +45,17 @@ PolicyShiftEstimate EstimatePolicyShift(const MatrixRef& mean_pi, const MatrixRe
                                         const MatrixRef& mean_d, const MatrixRef& log_std_d,
                                         const PolicyShiftSettings& settings, std::mt19937_64& rng);
 
+// The same against the policies that collected each row (sampled D_env steps):
+// row i's collector is the uniform random policy (estimators/uniform_policy.h)
+// where uniform(i) is non-zero, else the Gaussian (mean_c, log_std_c) row i;
+// rows of mean_c and log_std_c with uniform(i) set are not read. On uniform rows
+// kl is KlUniformRows, tv is TvUniformMonteCarloRows, tv_lower is the trivial 0
+// and tv_upper the Pinsker / Bretagnolle-Huber bound on that kl. With no
+// uniform row it is EstimatePolicyShift (the same draws from rng). Why the mean
+// bounds the shift to D_env's mixture from above: docs/estimators.md.
+PolicyShiftEstimate EstimatePolicyShiftToCollectors(const MatrixRef& mean_pi, const MatrixRef& log_std_pi,
+                                                    const MatrixRef& mean_c, const MatrixRef& log_std_c,
+                                                    const Eigen::Ref<const Eigen::VectorXi>& uniform,
+                                                    const PolicyShiftSettings& settings, std::mt19937_64& rng);
+
 }  // namespace m3po::estimators

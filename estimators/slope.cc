@@ -87,6 +87,10 @@ void SlopeWindowSettings::Validate() const {
   if (capacity < 3) {
     throw std::invalid_argument("capacity must be an integer >= 3, got " + std::to_string(capacity));
   }
+  if (!(min_spread_std_errors >= 0.0) || !std::isfinite(min_spread_std_errors)) {
+    throw std::invalid_argument("min_spread_std_errors must be finite and >= 0, got " +
+                                std::to_string(min_spread_std_errors));
+  }
 }
 
 SlopeWindow::SlopeWindow(const SlopeWindowSettings& settings) : settings_(settings) {
@@ -94,11 +98,12 @@ SlopeWindow::SlopeWindow(const SlopeWindowSettings& settings) : settings_(settin
   x_.resize(settings_.capacity);
   y_.resize(settings_.capacity);
   se_.resize(settings_.capacity);
+  x_se_.resize(settings_.capacity);
 }
 
 void SlopeWindow::Reset() { size_ = next_ = 0; }
 
-void SlopeWindow::Add(double eps_pi, double eps_m_prime, double eps_m_prime_std_error) {
+void SlopeWindow::Add(double eps_pi, double eps_m_prime, double eps_m_prime_std_error, double eps_pi_std_error) {
   if (std::isnan(eps_pi) || std::isnan(eps_m_prime)) return;
   if (!std::isfinite(eps_pi) || !std::isfinite(eps_m_prime)) {
     throw std::invalid_argument("eps_pi and eps_m_prime must be finite or nan");
@@ -106,6 +111,7 @@ void SlopeWindow::Add(double eps_pi, double eps_m_prime, double eps_m_prime_std_
   x_(next_) = eps_pi;
   y_(next_) = eps_m_prime;
   se_(next_) = eps_m_prime_std_error;
+  x_se_(next_) = eps_pi_std_error;
   next_ = (next_ + 1) % settings_.capacity;
   size_ = std::min<long>(size_ + 1, settings_.capacity);
 }
@@ -116,6 +122,18 @@ SlopeFit SlopeWindow::Fit() const {
   const auto x = x_.head(size_), y = y_.head(size_), se = se_.head(size_);
   if (size_ < 3 || x.maxCoeff() - x.minCoeff() <= 1e-12 * (std::fabs(x.maxCoeff()) + 1e-300)) {
     return nan_fit;
+  }
+  double se_sq = 0.0;
+  long with_se = 0;
+  for (long i = 0; i < size_; ++i) {
+    if (std::isfinite(x_se_(i))) {
+      se_sq += x_se_(i) * x_se_(i);
+      ++with_se;
+    }
+  }
+  if (with_se > 0 &&
+      !(x.maxCoeff() - x.minCoeff() > settings_.min_spread_std_errors * std::sqrt(se_sq / with_se))) {
+    return nan_fit;  // eps_pi did not move beyond its noise: no slope to see.
   }
   const bool weighted = settings_.weighted && se.allFinite() && (se.array() > 0.0).all();
   try {

@@ -42,6 +42,12 @@ struct SlopeWindowSettings {
   // Weighted fit (FitSlopeWeighted) when every kept point has a std_error > 0;
   // otherwise ordinary least squares.
   bool weighted = false;
+  // The fit is nan unless eps_pi's spread over the kept points (max - min)
+  // exceeds this many of its standard errors (their root mean square, from
+  // the points that carry one): below that, the x of the regression is
+  // noise, and so is its slope. >= 0; points without an eps_pi standard
+  // error are not held to it.
+  double min_spread_std_errors = 3.0;
 
   // Throws std::invalid_argument naming the parameter and its range.
   void Validate() const;
@@ -49,21 +55,24 @@ struct SlopeWindowSettings {
 
 // The points of the slope fit as they arrive, one per evaluated policy age,
 // in a ring buffer allocated once. Reset() forgets them, Add() appends (nan
-// points are skipped), Fit() fits the kept points.
+// points are skipped; a nan eps_pi_std_error means none is known), Fit() fits
+// the kept points.
 class SlopeWindow {
  public:
   explicit SlopeWindow(const SlopeWindowSettings& settings = {});
   void Reset();
-  void Add(double eps_pi, double eps_m_prime, double eps_m_prime_std_error = Summary::kNan);
+  void Add(double eps_pi, double eps_m_prime, double eps_m_prime_std_error = Summary::kNan,
+           double eps_pi_std_error = Summary::kNan);
   long size() const { return size_; }
   // The fit of the kept points; a SlopeFit with n set and nan fields when it
   // is not identifiable yet (fewer than 3 points, or eps_pi constant), so the
-  // trainer can log nan instead of catching.
+  // trainer can log nan instead of catching; nan too when eps_pi's spread
+  // is within min_spread_std_errors of its standard errors.
   SlopeFit Fit() const;
 
  private:
   SlopeWindowSettings settings_;
-  Eigen::VectorXd x_, y_, se_;
+  Eigen::VectorXd x_, y_, se_, x_se_;
   long size_ = 0, next_ = 0;
 };
 

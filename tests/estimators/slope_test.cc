@@ -127,5 +127,39 @@ TEST(SlopeWindowTest, WeightedWhenEveryPointHasAStdError) {
   EXPECT_NEAR(0.5, w.Fit().slope, 1e-4);
 }
 
+// The slope is nan unless eps_pi spreads over more than three of its standard
+// errors: here the points lie on an exact line, so only the rule can make it nan.
+TEST(SlopeWindowTest, NanUnlessEpsPiSpreadsBeyondThreeStandardErrors) {
+  const auto fit = [](double spread, double eps_pi_se) {
+    SlopeWindow w;
+    for (int i = 0; i < 5; ++i) {
+      const double x = 0.5 + spread * i / 4.0;
+      w.Add(x, kIntercept + kSlope * x, 0.01, eps_pi_se);
+    }
+    return w.Fit();
+  };
+  EXPECT_TRUE(std::isnan(fit(0.029, 0.01).slope));      // range 0.029 <= 3 x 0.01
+  EXPECT_TRUE(std::isnan(fit(0.029, 0.01).slope_std_error));
+  EXPECT_NEAR(fit(0.031, 0.01).slope, kSlope, 1e-9);    // range 0.031 > 3 x 0.01
+  EXPECT_NEAR(fit(0.029, Summary::kNan).slope, kSlope, 1e-9);  // no standard error: not held to it
+  // The standard errors' root mean square is the scale: 0.02 and 0 give sqrt(0.0002) = 0.01414.
+  SlopeWindow w;
+  for (int i = 0; i < 4; ++i) {
+    const double x = 0.5 + 0.0420 * i / 3.0;
+    w.Add(x, kIntercept + kSlope * x, 0.01, i % 2 ? 0.02 : 0.0);
+  }
+  EXPECT_TRUE(std::isnan(w.Fit().slope));  // 0.0420 <= 3 x 0.01414 = 0.04243
+  SlopeWindowSettings loose;
+  loose.min_spread_std_errors = 2.0;
+  SlopeWindow v(loose);
+  for (int i = 0; i < 4; ++i) {
+    const double x = 0.5 + 0.0420 * i / 3.0;
+    v.Add(x, kIntercept + kSlope * x, 0.01, i % 2 ? 0.02 : 0.0);
+  }
+  EXPECT_NEAR(v.Fit().slope, kSlope, 1e-9);  // 0.0420 > 2 x 0.01414
+  loose.min_spread_std_errors = -1.0;
+  EXPECT_THROW(loose.Validate(), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace m3po::estimators
