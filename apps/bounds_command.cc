@@ -12,6 +12,7 @@
 #include "bounds/depth_aware.h"
 #include "bounds/statement.h"
 #include "bounds/theorems.h"
+#include "bounds/trivial_bound.h"
 
 namespace m3po::apps {
 namespace {
@@ -121,6 +122,11 @@ double Discrepancy(const Inputs& in, b::Form form) {
   return b::Discrepancy(in.statement.theorem, form, in.theorem);
 }
 
+// 2 r_max / (1 - gamma) (+ eps_r / (1 - gamma)): a C at or above it is vacuous.
+double Trivial(const Inputs& in) {
+  return in.statement.depth_aware ? b::TrivialBound(in.depth) : b::TrivialBound(in.statement.theorem, in.theorem);
+}
+
 std::string Num(double x) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.10g", x);
@@ -211,15 +217,18 @@ int RunBounds(const Args& args) {
                                 why[0] + (forms.size() > 1 ? "; " + why.back() : ""));
   }
 
+  const double trivial = Trivial(in);
   if (vm["json"].as<bool>()) {
     JsonObject j = InputsJson(in);
     j.Add("k", k).Add("form", b::ToString(forms[first])).Add("discrepancy", values[first]);
+    j.Add("trivial_bound", trivial).Add("vacuous", b::IsVacuous(values[first], trivial));
     if (forms.size() > 1) {
       JsonObject unavailable;
       bool any = false;
       for (size_t i = 0; i < forms.size(); ++i) {
         if (why[i].empty()) {
           j.Add(b::ToString(forms[i]), values[i]);
+          j.Add(b::ToString(forms[i]) + "_vacuous", b::IsVacuous(values[i], trivial));
         } else {
           unavailable.Add(b::ToString(forms[i]), why[i]);
           any = true;
@@ -231,10 +240,13 @@ int RunBounds(const Args& args) {
     return 0;
   }
   PrintInputs(std::cout, in, true);
+  std::printf("  trivial bound (2 r_max + eps_r) / (1 - gamma) = %s: a C at or above it is vacuous\n",
+              Num(trivial).c_str());
   std::printf("  %-10s %22s\n", "form", "discrepancy C");
   for (size_t i = 0; i < forms.size(); ++i) {
     if (why[i].empty()) {
-      std::printf("  %-10s %22s\n", b::ToString(forms[i]).c_str(), Num(values[i]).c_str());
+      std::printf("  %-10s %22s%s\n", b::ToString(forms[i]).c_str(), Num(values[i]).c_str(),
+                  b::IsVacuous(values[i], trivial) ? "   vacuous" : "");
     } else {
       std::printf("  %-10s not evaluated: %s\n", b::ToString(forms[i]).c_str(), why[i].c_str());
     }
@@ -265,7 +277,8 @@ int RunChooseK(const Args& args) {
   if (vm["json"].as<bool>()) {
     JsonObject j = InputsJson(in);
     j.Add("form", b::ToString(form)).Add("k_max", k_max).Add("k", choice.k)
-        .Add("discrepancy", choice.discrepancy).Add("discrepancy_k1", choice.discrepancy_k1);
+        .Add("discrepancy", choice.discrepancy).Add("discrepancy_k1", choice.discrepancy_k1)
+        .Add("trivial_bound", choice.trivial).Add("vacuous", choice.vacuous);
     std::cout << j.Str() << "\n";
     return 0;
   }
@@ -273,6 +286,8 @@ int RunChooseK(const Args& args) {
   std::printf("  form %s, k in [1, %d]\n", b::ToString(form).c_str(), k_max);
   std::printf("  chosen k = %d   C(k) = %s   C(1) = %s\n", choice.k, Num(choice.discrepancy).c_str(),
               Num(choice.discrepancy_k1).c_str());
+  std::printf("  trivial bound (2 r_max + eps_r) / (1 - gamma) = %s%s\n", Num(choice.trivial).c_str(),
+              choice.vacuous ? ": C(k) is at or above it, vacuous (no k is informative)" : "");
   return 0;
 }
 

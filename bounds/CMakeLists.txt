@@ -6,6 +6,7 @@ add_library(m3po_bounds
   depth_aware.cc
   statement.cc
   theorems.cc
+  trivial_bound.cc
   finite_mdp.cc
   instance_generator.cc
   verifier.cc

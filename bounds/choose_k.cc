@@ -3,6 +3,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "bounds/trivial_bound.h"
+
 namespace m3po::bounds {
 
 KChoice ChooseK(Theorem theorem, Form form, const BoundInputs& in, int k_max) {
@@ -21,6 +23,8 @@ KChoice ChooseK(Theorem theorem, Form form, const BoundInputs& in, int k_max) {
       best.discrepancy = c;
     }
   }
+  best.trivial = TrivialBound(theorem, in);
+  best.vacuous = IsVacuous(best.discrepancy, best.trivial);
   return best;
 }
 

@@ -9,6 +9,8 @@ struct KChoice {
   int k = 1;                    // argmin over [1, k_max]; the smallest k on ties.
   double discrepancy = 0.0;     // C at k.
   double discrepancy_k1 = 0.0;  // C at k = 1, for comparison.
+  double trivial = 0.0;         // TrivialBound of the inputs (bounds/trivial_bound.h).
+  bool vacuous = false;         // C at k is at or above it: every k is vacuous, k carries no signal.
 };
 
 // Scans k = 1..k_max (in.k is ignored). Throws std::invalid_argument for

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "bounds/trivial_bound.h"
+
 namespace m3po::bounds {
 namespace {
 
@@ -191,6 +193,8 @@ KChoice ChooseKDepthAware(Form form, const DepthAwareInputs& in, int k_max) {
       best.discrepancy = c;
     }
   }
+  best.trivial = TrivialBound(in);
+  best.vacuous = IsVacuous(best.discrepancy, best.trivial);
   return best;
 }
 

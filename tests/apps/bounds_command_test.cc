@@ -27,6 +27,27 @@ TEST(BoundsCommandTest, JsonHasTheContractKeys) {
   }
 }
 
+// 67.391 is above the trivial bound 2 r_max / (1 - gamma) = 20; the tight form never is, and is at
+// it when every step is capped (eps_pi = eps_m' = 1).
+TEST(BoundsCommandTest, FlagsEveryBoundAtOrAboveTheTrivialBoundAsVacuous) {
+  const CommandResult r =
+      RunM3po("bounds --theorem 3 --gamma 0.9 --k 3 --eps-pi 0.2 --eps-m-prime 0.05 --json");
+  ASSERT_EQ(0, r.exit_code) << r.err;
+  for (const char* key : {"\"trivial_bound\": 20", "\"vacuous\": true", "\"published_vacuous\": true",
+                          "\"tight_vacuous\": false"}) {
+    EXPECT_TRUE(Contains(r.out, key)) << key << " not in " << r.out;
+  }
+  const CommandResult table = RunM3po("bounds --theorem 3 --gamma 0.9 --k 3 --eps-pi 1 --eps-m-prime 1 --form tight");
+  ASSERT_EQ(0, table.exit_code) << table.err;
+  EXPECT_TRUE(Contains(table.out, "trivial bound (2 r_max + eps_r) / (1 - gamma) = 20")) << table.out;
+  EXPECT_TRUE(Contains(table.out, "vacuous")) << table.out;
+  const CommandResult t7 = RunM3po(
+      "choose-k --theorem 7 --gamma 0.9 --eps-pi 0.01 --eps-m-prime 0.01 --eps-r 1 --r-max 1 --k-max 5 --json");
+  ASSERT_EQ(0, t7.exit_code) << t7.err;
+  EXPECT_TRUE(Contains(t7.out, "\"trivial_bound\": 30")) << t7.out;  // (2 + 1) / 0.1
+  EXPECT_TRUE(Contains(t7.out, "\"vacuous\": false")) << t7.out;
+}
+
 TEST(BoundsCommandTest, TableShowsAllForms) {
   const CommandResult r = RunM3po("bounds --theorem 2 --gamma 0.9 --k 3 --eps-pi 0.2 --eps-m 0.1");
   ASSERT_EQ(0, r.exit_code) << r.err;

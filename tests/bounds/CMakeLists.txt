@@ -1,5 +1,5 @@
 m3po_add_test(bounds_test
-  SOURCES theorems_test.cc capped_sum_test.cc choose_k_test.cc statement_test.cc
+  SOURCES theorems_test.cc capped_sum_test.cc choose_k_test.cc statement_test.cc trivial_bound_test.cc
   LIBS m3po_bounds)
 m3po_add_test(verifier_test
   SOURCES chain_sup_test.cc finite_mdp_test.cc verifier_test.cc instance_io_test.cc counterexamples_test.cc
