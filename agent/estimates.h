@@ -20,7 +20,9 @@ struct Estimates {
   double eps_m_std_error = kNotMeasured;
   double eps_m_nll = kNotMeasured;
   double eps_pi = kNotMeasured;          // TV(pi_phi, pi_D), the quantile over histories (Definition 2).
+  double eps_pi_std_error = kNotMeasured;  // Of eps_pi: its 95% order-statistic interval / (2 x 1.96).
   double eps_pi_tv_mean = kNotMeasured;
+  double eps_pi_tv_mean_std_error = kNotMeasured;
   double eps_pi_kl = kNotMeasured;
   double eps_pi_kl_std_error = kNotMeasured;
   double eps_m_prime = kNotMeasured;     // Model error on the current policy's fresh data (eps_m').
@@ -37,7 +39,7 @@ struct Estimates {
   void VisitScalars(F&& f) {
     for (double* v : {&eps_m, &eps_m_std_error, &eps_m_nll, &eps_pi, &eps_pi_tv_mean, &eps_pi_kl,
                       &eps_pi_kl_std_error, &eps_m_prime, &eps_m_prime_std_error, &eps_m_prime_nll, &slope,
-                      &slope_std_error, &eps_r, &r_max})
+                      &slope_std_error, &eps_r, &r_max, &eps_pi_std_error, &eps_pi_tv_mean_std_error})
       f(*v);
   }
 };

@@ -54,6 +54,14 @@ std::string Num(double x) {
   return buf;
 }
 
+// Whether the estimates a bound reads moved beyond their noise since last:
+// |x - x_last| > x's standard error for eps_pi or eps_m' (nan anywhere: moved).
+bool Moved(const Estimates& now, const Estimates& last) {
+  const auto moved = [](double x, double x_last, double se) { return !(std::fabs(x - x_last) <= se); };
+  return moved(now.eps_pi, last.eps_pi, now.eps_pi_std_error) ||
+         moved(now.eps_m_prime, last.eps_m_prime, now.eps_m_prime_std_error);
+}
+
 }  // namespace
 
 KSchedule KSchedule::Parse(const std::string& spec) {
@@ -155,10 +163,31 @@ bool KSchedule::Ready(const Estimates& e) const {
   return true;
 }
 
-KDecision KSchedule::Decide(int epoch, const Estimates& est, double gamma, int previous_k) const {
-  if (Ready(est)) return At(epoch, &est, gamma, previous_k);
+KDecision KSchedule::Decide(int epoch, const Estimates& est, double gamma, int previous_k,
+                            const Estimates* last) const {
+  if (!NeedsEstimates()) return At(epoch);
   KDecision d;
   d.k = std::clamp(previous_k, 1, MaxK());
+  if (epoch % every_ != 0) {
+    d.reason = "not-due";
+    return d;
+  }
+  if (!Ready(est)) {
+    d.reason = "not-ready";
+    return d;
+  }
+  const bounds::KChoice c = Choose(est, gamma);
+  d.discrepancy = c.discrepancy;
+  d.trivial = c.trivial;
+  d.vacuous = c.vacuous;
+  if (c.vacuous) {
+    d.reason = "vacuous";
+  } else if (last != nullptr && !Moved(est, *last)) {
+    d.reason = "no-signal";
+  } else {
+    d.k = c.k;
+    d.reason = "chosen";
+  }
   return d;
 }
 
@@ -184,47 +213,54 @@ KDecision KSchedule::At(int epoch, const Estimates* est, double gamma, int previ
     case Kind::kBound: {
       if (epoch % every_ != 0) {
         d.k = std::clamp(previous_k, 1, k_max_);
+        d.reason = "not-due";
         break;
       }
       if (!est) throw std::invalid_argument("k-schedule bound: no estimates were given");
-      const auto need = [](double v, const char* name) {
-        if (!std::isfinite(v)) {
-          throw std::invalid_argument(std::string("k-schedule bound: estimate ") + name + " is not available");
-        }
-      };
-      need(est->eps_pi, "eps_pi");
-      if (depth_aware_) {
-        // Theorem 5 with E_j in place of j eps_m' (bounds/depth_aware.h).
-        if (static_cast<int>(est->eps_m_prime_by_depth.size()) < k_max_)
-          throw std::invalid_argument("k-schedule bound: theorem=depth needs eps_m_prime_by_depth for depths 1.." +
-                                      std::to_string(k_max_) + ", got " +
-                                      std::to_string(est->eps_m_prime_by_depth.size()));
-        bounds::DepthAwareInputs in;
-        in.gamma = gamma;
-        in.eps_pi = est->eps_pi;
-        in.eps_m_prime_by_depth.assign(est->eps_m_prime_by_depth.begin(),
-                                       est->eps_m_prime_by_depth.begin() + k_max_);
-        for (double v : in.eps_m_prime_by_depth) need(v, "eps_m_prime_by_depth");
-        in.kind = bounds::DepthErrorKind::kCumulative;
-        d.k = bounds::ChooseKDepthAware(form_, in, k_max_).k;
-        break;
-      }
-      bounds::BoundInputs in;
-      in.gamma = gamma;
-      need(est->eps_m_prime, "eps_m_prime");
-      in.eps_pi = est->eps_pi;
-      in.eps_m_prime = est->eps_m_prime;
-      if (theorem_ == bounds::Theorem::kT7) {
-        need(est->eps_r, "eps_r");
-        need(est->r_max, "r_max");
-        in.eps_r = est->eps_r;
-        in.r_max = est->r_max;
-      }
-      d.k = bounds::ChooseK(theorem_, form_, in, k_max_).k;
+      const bounds::KChoice c = Choose(*est, gamma);
+      d.k = c.k;
+      d.reason = "chosen";
+      d.discrepancy = c.discrepancy;
+      d.trivial = c.trivial;
+      d.vacuous = c.vacuous;
       break;
     }
   }
   return d;
+}
+
+bounds::KChoice KSchedule::Choose(const Estimates& est, double gamma) const {
+  const auto need = [](double v, const char* name) {
+    if (!std::isfinite(v)) {
+      throw std::invalid_argument(std::string("k-schedule bound: estimate ") + name + " is not available");
+    }
+  };
+  need(est.eps_pi, "eps_pi");
+  if (depth_aware_) {
+    // Theorem 5 with E_j in place of j eps_m' (bounds/depth_aware.h).
+    if (static_cast<int>(est.eps_m_prime_by_depth.size()) < k_max_)
+      throw std::invalid_argument("k-schedule bound: theorem=depth needs eps_m_prime_by_depth for depths 1.." +
+                                  std::to_string(k_max_) + ", got " + std::to_string(est.eps_m_prime_by_depth.size()));
+    bounds::DepthAwareInputs in;
+    in.gamma = gamma;
+    in.eps_pi = est.eps_pi;
+    in.eps_m_prime_by_depth.assign(est.eps_m_prime_by_depth.begin(), est.eps_m_prime_by_depth.begin() + k_max_);
+    for (double v : in.eps_m_prime_by_depth) need(v, "eps_m_prime_by_depth");
+    in.kind = bounds::DepthErrorKind::kCumulative;
+    return bounds::ChooseKDepthAware(form_, in, k_max_);
+  }
+  bounds::BoundInputs in;
+  in.gamma = gamma;
+  need(est.eps_m_prime, "eps_m_prime");
+  in.eps_pi = est.eps_pi;
+  in.eps_m_prime = est.eps_m_prime;
+  if (theorem_ == bounds::Theorem::kT7) {
+    need(est.eps_r, "eps_r");
+    need(est.r_max, "r_max");
+    in.eps_r = est.eps_r;
+    in.r_max = est.r_max;
+  }
+  return bounds::ChooseK(theorem_, form_, in, k_max_);
 }
 
 }  // namespace m3po::agent

@@ -8,14 +8,23 @@
 #include <vector>
 
 #include "agent/estimates.h"
+#include "bounds/choose_k.h"
 #include "bounds/theorems.h"
 
 namespace m3po::agent {
 
-// What an epoch uses.
+// What an epoch uses, and why (progress.csv's k_reason, bound and vacuous; docs/logs.md).
 struct KDecision {
   int k = 1;                   // Branch length, >= 1.
   double model_weight = 1.0;   // E_k[k = 1] of Eq. 38: weight of D_model in D_mix, in [0, 1].
+  // One word, no comma: schedule (fixed, linear, m3po-h), chosen (the bound's argmin), or why a
+  // bound schedule kept the previous k: not-due (not a re-choice epoch), not-ready (an estimate
+  // is nan), vacuous (the bound at every k is at or above the trivial bound), no-signal
+  // (eps_pi and eps_m' within their standard errors of the last epoch's).
+  std::string reason = "schedule";
+  double discrepancy = kNotMeasured;  // The bound's smallest C over k, when it was evaluated.
+  double trivial = kNotMeasured;      // bounds::TrivialBound of its inputs, when evaluated.
+  bool vacuous = false;               // discrepancy >= trivial (bounds::IsVacuous).
 };
 
 // One of:
@@ -59,12 +68,21 @@ class KSchedule {
   // r_max for theorem 7; at least kmax per-depth errors, all finite, for theorem=depth).
   // Always true for the schedules that need no estimates.
   bool Ready(const Estimates& est) const;
-  // The trainer's choice: At when Ready, else the previous k (clamped to
-  // [1, MaxK()]) with weight 1 (before the first estimates, and whenever an
-  // estimate is nan); the trainer starts at k = 1.
-  KDecision Decide(int epoch, const Estimates& est, double gamma, int previous_k) const;
+  // The trainer's choice, with its reason. Schedules without estimates: At.
+  // The bound schedule keeps the previous k (clamped to [1, MaxK()], weight 1)
+  // unless the epoch is a re-choice epoch, est is Ready, the bound's smallest
+  // C is below the trivial bound (not vacuous), and, when last (the previous
+  // epoch's estimates) is given, eps_pi or eps_m' moved by more than its
+  // standard error since then (a nan on either side counts as moved); then it
+  // takes the bound's argmin. Without signal a re-chosen k would follow noise.
+  // The trainer starts at k = 1.
+  KDecision Decide(int epoch, const Estimates& est, double gamma, int previous_k,
+                   const Estimates* last = nullptr) const;
 
  private:
+  // The bound's choice on est (finite where Ready requires), validated.
+  bounds::KChoice Choose(const Estimates& est, double gamma) const;
+
   Kind kind_ = Kind::kFixed;
   int fixed_k_ = 1;
   double x_ = 1, y_ = 1, a_ = 0, b_ = 1;

@@ -64,7 +64,18 @@ BehaviourCloningSettings PiDSettings(const MetaPolicySettings& policy, const Tra
   return bc;
 }
 
-const EstimateSettings& Checked(const EstimateSettings& es) {
+// The model error over the outputs reported for the bounds: the Monte Carlo TV
+// of the joint law (an estimate), or the closed-form upper bound built from the
+// per-dimension TVs (TvBoundsRows; the mixture's by convexity), a bound.
+const estimators::Summary& Aggregate(const estimators::ModelErrorEstimate& m, bool per_dim) {
+  return per_dim ? m.tv_upper : m.tv;
+}
+
+// The fixed estimate settings with the run's choice of pi_D.
+EstimateSettings EstimateSettingsOf(const TrainerSettings& s) {
+  EstimateSettings es;
+  es.pi_d = s.eps_pi_reference == "bc" ? EstimateSettings::PiD::kBehaviourCloning
+                                       : EstimateSettings::PiD::kCollectors;
   es.Validate();
   return es;
 }
@@ -92,16 +103,25 @@ LiveEstimator::LiveEstimator(const WindowLayout& layout, const Eigen::VectorXd& 
                              const Eigen::VectorXd& action_high, const MetaPolicySettings& policy,
                              const TrainerSettings& settings, std::uint64_t pi_d_seed, std::uint64_t seed)
     : settings_(settings),
+      est_settings_(EstimateSettingsOf(settings)),
       layout_(layout),
       rng_(seed),
-      pi_d_(layout, action_low, action_high, PiDSettings(policy, settings, Checked(est_settings_)), pi_d_seed),
-      slope_window_(est_settings_.slope) {}
+      pi_d_(layout, action_low, action_high, PiDSettings(policy, settings, est_settings_), pi_d_seed),
+      slope_window_(est_settings_.slope),
+      collection_(layout.act_dim) {}
+
+void LiveEstimator::RecordActing(Sac& policy, const HistoryWindows& window, const Eigen::MatrixXf& obs) {
+  policy.GaussianParams(window, obs, &act_mean_, &act_log_std_);
+  collection_.AppendGaussian(act_mean_.row(0).transpose(), act_log_std_.row(0).transpose());
+}
 
 // The estimates, drawing only from rng_, the estimators' own stream, so that
 // measuring never changes the training run (resumes stay identical):
-//   pi_D   bc_steps warm-started behaviour-cloning updates on D_env (all of it: pi_D's data);
-//   eps_pi TV (Definition 2) between pi_phi and pi_D on policy_histories sampled D_env windows,
-//          quantile over histories (the max of Definition 2); KL(pi_D || pi_phi) mean logged too;
+//   eps_pi TV (Definition 2) between pi_phi and pi_D on policy_histories sampled D_env steps,
+//          quantile over histories (the max of Definition 2); KL(pi_D || pi_phi) mean logged too.
+//          pi_D is, per step, the policy that collected it (kCollectors: uniform, or pi_phi's
+//          Gaussian as it acted there), or one behaviour-cloned Gaussian (kBehaviourCloning:
+//          bc_steps warm-started updates on all of D_env);
 //   eps_m' the model's smoothed TV (model_error.h) on the D_env rows added since its last fit
 //          (current policy, not trained on); nan with fewer than min_fresh_rows;
 //   eps_m  the same on model_rows uniform samples of the eps_m_holdout rows of D_env (pi_D's
@@ -109,10 +129,24 @@ LiveEstimator::LiveEstimator(const WindowLayout& layout, const Eigen::VectorXd& 
 //   eps_r  mean |r - r_theta| on the eps_m rows; r_max from all D_env rewards;
 //   E_j    ProbeErrorByDepth from the fresh rows (the eps_m' data), j = 1..depth k_max;
 //   slope  SlopeWindow over the epochs' (eps_pi, eps_m') points.
+//
+// Why the collectors' TV may stand in for pi_D's: D_env's action law at a history h is the
+// mixture pi_D(.|h) = sum_i w_i(h) pi_i(.|h) of the collecting policies, w_i(h) the chance that
+// a step at h was collected by pi_i. TV is convex in each argument, so
+//   TV(pi_phi(.|h), pi_D(.|h)) <= sum_i w_i(h) TV(pi_phi(.|h), pi_i(.|h)),
+// and the right side is the mean over D_env's steps at h of each step's TV to its own
+// collector. Averaged over sampled steps, the mean TV therefore estimates an upper bound on
+// E_h TV(pi_phi, pi_D) (docs/estimators.md). The quantile is Definition 2's surrogate for the
+// max and carries no such guarantee.
 const Estimates& LiveEstimator::Measure(const EstimateInputs& in) {
   const EstimateSettings& es = est_settings_;
   const EpisodeStore& d_env = in.d_env;
   const long n_env = d_env.NumSteps();
+  const bool by_collectors = es.pi_d == EstimateSettings::PiD::kCollectors;
+  if (by_collectors && collection_.NumSteps() != n_env) {
+    throw std::logic_error("LiveEstimator: the collection record holds " + std::to_string(collection_.NumSteps()) +
+                           " steps, D_env " + std::to_string(n_env));
+  }
   Estimates e;
   Eigen::VectorXd rewards(n_env);
   for (long i = 0; i < n_env; ++i) {
@@ -121,25 +155,47 @@ const Estimates& LiveEstimator::Measure(const EstimateInputs& in) {
   }
   e.r_max = estimators::EstimateRMax(rewards, es.r_max).r_max;
 
-  // pi_D by maximum likelihood of D_env's actions.
-  batch_.Resize(layout_, es.bc_batch_size);
-  for (int g = 0; g < es.bc_steps; ++g) {
-    for (int i = 0; i < es.bc_batch_size; ++i) d_env.FillTransition(d_env.Sample(rng_), batch_, i);
-    const BehaviourCloningStats st = pi_d_.Update(batch_, rng_);
-    if (st.applied) pi_d_fitted_ = true;
+  if (!by_collectors) {
+    // pi_D by maximum likelihood of D_env's actions.
+    batch_.Resize(layout_, es.bc_batch_size);
+    for (int g = 0; g < es.bc_steps; ++g) {
+      for (int i = 0; i < es.bc_batch_size; ++i) d_env.FillTransition(d_env.Sample(rng_), batch_, i);
+      const BehaviourCloningStats st = pi_d_.Update(batch_, rng_);
+      if (st.applied) pi_d_fitted_ = true;
+    }
   }
-  if (pi_d_fitted_) {
-    batch_.Resize(layout_, es.policy_histories);
-    for (int i = 0; i < es.policy_histories; ++i) d_env.FillTransition(d_env.Sample(rng_), batch_, i);
+  if (by_collectors ? n_env > 0 : pi_d_fitted_) {
+    const int h = es.policy_histories;
+    batch_.Resize(layout_, h);
     Eigen::MatrixXf mean_pi, log_std_pi, mean_d, log_std_d;
+    Eigen::VectorXi uniform = Eigen::VectorXi::Zero(h);
+    if (by_collectors) {
+      mean_d.resize(h, layout_.act_dim);
+      log_std_d.resize(h, layout_.act_dim);
+      std::uniform_int_distribution<long> pick(0, n_env - 1);
+      for (int i = 0; i < h; ++i) {
+        const long step = pick(rng_);
+        d_env.FillTransition(d_env.StepAt(step), batch_, i);
+        uniform(i) = collection_.IsUniform(step) ? 1 : 0;
+        mean_d.row(i) = collection_.Mean(step).transpose();
+        log_std_d.row(i) = collection_.LogStd(step).transpose();
+      }
+    } else {
+      for (int i = 0; i < h; ++i) d_env.FillTransition(d_env.Sample(rng_), batch_, i);
+      pi_d_.policy().GaussianParams(batch_.window, batch_.obs, &mean_d, &log_std_d);
+    }
     in.policy.GaussianParams(batch_.window, batch_.obs, &mean_pi, &log_std_pi);
-    pi_d_.policy().GaussianParams(batch_.window, batch_.obs, &mean_d, &log_std_d);
     if (mean_pi.allFinite() && log_std_pi.allFinite() && mean_d.allFinite() && log_std_d.allFinite()) {
-      const estimators::PolicyShiftEstimate p = estimators::EstimatePolicyShift(
+      const estimators::PolicyShiftEstimate p = estimators::EstimatePolicyShiftToCollectors(
           mean_pi.cast<double>(), log_std_pi.cast<double>(), mean_d.cast<double>(), log_std_d.cast<double>(),
-          es.policy_shift, rng_);
+          uniform, es.policy_shift, rng_);
       e.eps_pi = p.tv.quantile;
+      // The order-statistic interval ignores the per-history Monte Carlo noise, which near TV 0
+      // or 1 its sample error understates by up to ~1/mc_samples (estimators/gaussian.h): floored there.
+      e.eps_pi_std_error = std::max((p.tv.quantile_upper - p.tv.quantile_lower) / (2.0 * estimators::kZ95),
+                                    1.0 / es.policy_shift.mc_samples);
       e.eps_pi_tv_mean = p.tv.mean;
+      e.eps_pi_tv_mean_std_error = p.tv.std_error;
       e.eps_pi_kl = p.kl.mean;
       e.eps_pi_kl_std_error = p.kl.std_error;
     } else {
@@ -152,6 +208,7 @@ const Estimates& LiveEstimator::Measure(const EstimateInputs& in) {
     estimators::ModelErrorSettings error = es.model_error;
     error.resolution = settings_.eps_resolution;
     if (settings_.eps_resolution_per_std == 1) error.resolution_per_dim = settings_.eps_resolution * OutputStd(d_env);
+    const bool per_dim = settings_.eps_aggregation == "per-dim";
     const long fresh = std::min<long>({in.since_fit, n_env, static_cast<long>(es.model_rows)});
     const long fresh_all = std::min<long>(in.since_fit, n_env);
     if (fresh >= es.min_fresh_rows) {
@@ -160,8 +217,8 @@ const Estimates& LiveEstimator::Measure(const EstimateInputs& in) {
       double unused = 0;
       const estimators::ModelErrorEstimate m =
           ModelErrorOn(model, batch_, error, es.reward_error, rng_, &unused);
-      e.eps_m_prime = m.tv.mean;
-      e.eps_m_prime_std_error = m.tv.std_error;
+      e.eps_m_prime = Aggregate(m, per_dim).mean;
+      e.eps_m_prime_std_error = Aggregate(m, per_dim).std_error;
       e.eps_m_prime_nll = m.nll.mean;
     }
     if (in.holdout.size() >= 2) {
@@ -171,26 +228,27 @@ const Estimates& LiveEstimator::Measure(const EstimateInputs& in) {
         d_env.FillTransition(d_env.StepAt(in.holdout[pick(rng_)]), batch_, i);
       const estimators::ModelErrorEstimate m =
           ModelErrorOn(model, batch_, error, es.reward_error, rng_, &e.eps_r);
-      e.eps_m = m.tv.mean;
-      e.eps_m_std_error = m.tv.std_error;
+      e.eps_m = Aggregate(m, per_dim).mean;
+      e.eps_m_std_error = Aggregate(m, per_dim).std_error;
       e.eps_m_nll = m.nll.mean;
     }
     DepthProbeSettings probe = es.depth;
     probe.k_max = std::max(probe.k_max, in.depth_k_max);
     for (const estimators::ModelErrorEstimate& d :
          ProbeErrorByDepth(d_env, n_env - fresh_all, model, probe, error, rng_))
-      e.eps_m_prime_by_depth.push_back(d.tv.mean);
+      e.eps_m_prime_by_depth.push_back(Aggregate(d, per_dim).mean);
   }
 
   if (std::isfinite(e.eps_pi) && std::isfinite(e.eps_m_prime)) {
-    slope_window_.Add(e.eps_pi, e.eps_m_prime, e.eps_m_prime_std_error);
-    slope_points_.insert(slope_points_.end(), {e.eps_pi, e.eps_m_prime, e.eps_m_prime_std_error});
-    const size_t keep = 3 * static_cast<size_t>(es.slope.capacity);
+    slope_window_.Add(e.eps_pi, e.eps_m_prime, e.eps_m_prime_std_error, e.eps_pi_std_error);
+    slope_points_.insert(slope_points_.end(), {e.eps_pi, e.eps_m_prime, e.eps_m_prime_std_error, e.eps_pi_std_error});
+    const size_t keep = 4 * static_cast<size_t>(es.slope.capacity);
     if (slope_points_.size() > keep) slope_points_.erase(slope_points_.begin(), slope_points_.end() - keep);
   }
   const estimators::SlopeFit fit = slope_window_.Fit();
   e.slope = fit.slope;
   e.slope_std_error = fit.slope_std_error;
+  previous_ = std::move(latest_);
   latest_ = std::move(e);
   return latest_;
 }
@@ -203,9 +261,12 @@ void LiveEstimator::Save(BinaryWriter& w) {
   w.String(rng_text.str());
   w.Pod(static_cast<std::uint8_t>(pi_d_fitted_));
   w.String(pi_d_.EncodeState());
-  latest_.VisitScalars([&](double& v) { w.Pod(v); });
-  w.Vector(latest_.eps_m_prime_by_depth);
+  for (Estimates* e : {&latest_, &previous_}) {
+    e->VisitScalars([&](double& v) { w.Pod(v); });
+    w.Vector(e->eps_m_prime_by_depth);
+  }
   w.Vector(slope_points_);
+  collection_.Save(w);
 }
 
 void LiveEstimator::Load(BinaryReader& r) {
@@ -215,13 +276,16 @@ void LiveEstimator::Load(BinaryReader& r) {
   if (!rng_text) r.Fail("bad estimator generator state");
   pi_d_fitted_ = r.Pod<std::uint8_t>() != 0;
   pi_d_.DecodeState(r.String(), "checkpoint (pi_D)");
-  latest_.VisitScalars([&](double& v) { v = r.Pod<double>(); });
-  latest_.eps_m_prime_by_depth = r.Vector<double>();
+  for (Estimates* e : {&latest_, &previous_}) {
+    e->VisitScalars([&](double& v) { v = r.Pod<double>(); });
+    e->eps_m_prime_by_depth = r.Vector<double>();
+  }
   slope_points_ = r.Vector<double>();
-  if (slope_points_.size() % 3 != 0) r.Fail("slope points are not (eps_pi, eps_m', std error) triples");
+  if (slope_points_.size() % 4 != 0) r.Fail("slope points are not (eps_pi, eps_m', two std errors) quadruples");
   slope_window_.Reset();
-  for (size_t i = 0; i < slope_points_.size(); i += 3)
-    slope_window_.Add(slope_points_[i], slope_points_[i + 1], slope_points_[i + 2]);
+  for (size_t i = 0; i < slope_points_.size(); i += 4)
+    slope_window_.Add(slope_points_[i], slope_points_[i + 1], slope_points_[i + 2], slope_points_[i + 3]);
+  collection_.Load(r);
 }
 
 }  // namespace m3po::agent

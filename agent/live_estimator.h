@@ -1,5 +1,6 @@
 // Measures the live estimates (agent/estimates.h) of a run from its own data:
-// pi_D by behaviour cloning of D_env (Figure 12), eps_pi against it, the
+// eps_pi against the policies that collected D_env (agent/data/collection_record.h),
+// or against pi_D fitted by behaviour cloning of D_env (Figure 12), the
 // model's errors eps_m and eps_m' and its per-depth errors E_j, eps_r, r_max
 // and the slope over the last epochs (docs/trainer.md, "Estimates").
 #pragma once
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "agent/data/binary_io.h"
+#include "agent/data/collection_record.h"
 #include "agent/data/episode_store.h"
 #include "agent/depth_probe.h"
 #include "agent/estimates.h"
@@ -27,7 +29,11 @@ namespace m3po::agent {
 
 // How the estimates are measured; fixed settings, not on the command line.
 struct EstimateSettings {
-  int bc_steps = 200;           // Behaviour-cloning updates of pi_D per epoch (warm-started), >= 1.
+  // pi_D of eps_pi (TrainerSettings::eps_pi_reference): each sampled step's own
+  // collecting policy, or one Gaussian behaviour-cloned on all of D_env.
+  enum class PiD { kCollectors, kBehaviourCloning };
+  PiD pi_d = PiD::kCollectors;
+  int bc_steps = 200;           // Behaviour-cloning updates of pi_D per epoch (warm-started, kBehaviourCloning), >= 1.
   int bc_batch_size = 256;      // D_env rows per pi_D update, >= 1.
   int policy_histories = 512;   // D_env windows sampled for eps_pi, >= 2.
   int model_rows = 512;         // D_env rows sampled for eps_m; most recent fresh rows kept for eps_m', >= 2.
@@ -65,13 +71,25 @@ class LiveEstimator {
                 const MetaPolicySettings& policy, const TrainerSettings& settings, std::uint64_t pi_d_seed,
                 std::uint64_t seed);
 
-  // Updates pi_D, then measures every estimate it can (docs/trainer.md,
-  // "Estimates"); returns the new record (also latest()).
+  // The policy that collects D_env's next step: the uniform random one, or
+  // pi_phi acting on (window, obs) (one row each), whose pre-tanh Gaussian
+  // there is recorded (GaussianParams draws nothing, so training is unchanged).
+  void RecordUniform() { collection_.AppendUniform(); }
+  void RecordActing(Sac& policy, const HistoryWindows& window, const Eigen::MatrixXf& obs);
+
+  // Updates pi_D (behaviour cloning only), then measures every estimate it
+  // can (docs/trainer.md, "Estimates"); returns the new record (also
+  // latest()). The collection record must hold one entry per D_env step.
   const Estimates& Measure(const EstimateInputs& in);
   const Estimates& latest() const { return latest_; }
+  // The record before latest() (all nan before the second measurement): what
+  // the bound schedule compares the latest estimates with.
+  const Estimates& previous() const { return previous_; }
+  const CollectionRecord& collection() const { return collection_; }
   const EstimateSettings& settings() const { return est_settings_; }
 
-  // pi_D, the generator, the latest record and the slope's points.
+  // pi_D, the generator, the latest and previous records, the slope's points
+  // and the collection record.
   void Save(BinaryWriter& w);
   void Load(BinaryReader& r);
 
@@ -83,9 +101,12 @@ class LiveEstimator {
   BehaviourCloning pi_d_;
   bool pi_d_fitted_ = false;
   estimators::SlopeWindow slope_window_;
-  std::vector<double> slope_points_;  // (eps_pi, eps_m', std error) triples fed to slope_window_.
-  Estimates latest_;
+  // (eps_pi, eps_m', eps_m' std error, eps_pi std error) fed to slope_window_.
+  std::vector<double> slope_points_;
+  Estimates latest_, previous_;
+  CollectionRecord collection_;
   TransitionBatch batch_;
+  Eigen::MatrixXf act_mean_, act_log_std_;  // RecordActing's one row.
 };
 
 }  // namespace m3po::agent

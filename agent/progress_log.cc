@@ -41,7 +41,8 @@ std::string ProgressLog::Header() {
   return "samples,epoch,return_mean,return_std,eps_m,eps_pi,eps_m_prime,slope,k,seed,algo,env,"
          "wall_time,model_train_loss,model_holdout_loss,q_loss,policy_loss,alpha,model_weight,"
          "model_samples,nan_events,eps_m_std_error,eps_m_nll,eps_pi_tv_mean,eps_pi_kl,eps_pi_kl_std_error,"
-         "eps_m_prime_std_error,eps_m_prime_nll,slope_std_error,eps_r,r_max,eps_m_prime_by_depth";
+         "eps_m_prime_std_error,eps_m_prime_nll,slope_std_error,eps_r,r_max,eps_m_prime_by_depth,"
+         "eps_pi_std_error,eps_pi_tv_mean_std_error,k_reason,bound,vacuous";
 }
 
 std::string ProgressLog::Format(const ProgressRow& r) {
@@ -57,6 +58,8 @@ std::string ProgressLog::Format(const ProgressRow& r) {
        F(e.eps_pi_kl_std_error) + "," + F(e.eps_m_prime_std_error) + "," + F(e.eps_m_prime_nll) + "," +
        F(e.slope_std_error) + "," + F(e.eps_r) + "," + F(e.r_max) + ",";
   for (size_t j = 0; j < e.eps_m_prime_by_depth.size(); ++j) s += (j ? ";" : "") + F(e.eps_m_prime_by_depth[j]);
+  s += "," + F(e.eps_pi_std_error) + "," + F(e.eps_pi_tv_mean_std_error) + "," + S(r.k_reason) + "," +
+       F(r.bound) + "," + F(r.vacuous);
   return s;
 }
 

@@ -35,6 +35,9 @@ struct ProgressRow {
   double model_weight = kNotMeasured;   // E_k[k=1] of Eq. 38 (D_model weight in D_mix).
   long model_samples = 0;               // Size of D_model.
   long nan_events = 0;                  // Non-finite updates skipped so far.
+  std::string k_reason = "schedule";    // Why k (KDecision::reason): one word, no comma.
+  double bound = kNotMeasured;          // The bound schedule's smallest C over k, when evaluated.
+  double vacuous = kNotMeasured;        // 1 if that C is at or above the trivial bound, else 0; nan: none.
   // The latest estimates (docs/logs.md, "Estimator columns"); nan where not measured.
   Estimates estimates;
 };

@@ -22,8 +22,9 @@ namespace m3po::agent {
 namespace {
 
 // 2: pi_D, live estimates and slope points; 3: estimators' own generator; 4: per-depth errors;
-// 5: one listing of the fields (VisitState), the estimator's section, a whole-file checksum.
-constexpr std::uint32_t kCheckpointVersion = 5;
+// 5: one listing of the fields (VisitState), the estimator's section, a whole-file checksum;
+// 6: the policy that collected each D_env step, the previous estimates, eps_pi's standard errors.
+constexpr std::uint32_t kCheckpointVersion = 6;
 constexpr int kRolloutBatch = 4096;  // Rows per model call in branched rollouts.
 
 double Seconds(std::chrono::steady_clock::time_point since) {
@@ -260,11 +261,13 @@ void Trainer::EnvStep() {
       std::uniform_real_distribution<double> u(spec.action_low(d), spec.action_high(d));
       env_action_(d) = u(rng_);
     }
+    if (estimator_) estimator_->RecordUniform();
   } else {
     d_env_.FillWindow(e, t, act_window_, 0);
     act_obs_.row(0) = d_env_.Observation(e, t).transpose();
     sac_->Act(act_window_, act_obs_, /*deterministic=*/false, rng_, &act_action_);
     env_action_ = act_action_.row(0).transpose().cast<double>();
+    if (estimator_) estimator_->RecordActing(*sac_, act_window_, act_obs_);
   }
   if (model_) model_->BeforeEnvStep(*env_, env_action_);
   const envs::StepResult& r = env_->Step(env_action_);
@@ -331,7 +334,10 @@ void Trainer::FitModel() {
   times_.model += Seconds(t0);
 }
 
-KDecision Trainer::Decide() const { return schedule_.Decide(epoch_, estimates(), settings_.gamma, decision_.k); }
+KDecision Trainer::Decide() const {
+  return schedule_.Decide(epoch_, estimates(), settings_.gamma, decision_.k,
+                          estimator_ ? &estimator_->previous() : nullptr);
+}
 
 void Trainer::Rollouts(int count_steps) {
   const long branches = static_cast<long>(settings_.rollouts_per_step) * count_steps;
@@ -400,6 +406,9 @@ void Trainer::Evaluate() {
   row.return_mean = res.return_mean;
   row.return_std = res.return_std;
   row.k = decision_.k;
+  row.k_reason = decision_.reason;
+  row.bound = decision_.discrepancy;
+  row.vacuous = std::isnan(decision_.discrepancy) ? kNotMeasured : decision_.vacuous;
   row.seed = settings_.seed;
   row.algo = settings_.algo;
   row.env = settings_.env;

@@ -83,6 +83,8 @@ class Trainer {
   const EpochTimes& last_epoch_times() const { return times_; }
   // The latest estimates (all nan for the algorithms without a model).
   const Estimates& estimates() const { return estimator_ ? estimator_->latest() : no_estimates_; }
+  // The estimator (its collection record included); null for the algorithms without a model.
+  const LiveEstimator* estimator() const { return estimator_.get(); }
   Sac& sac() { return *sac_; }
   std::string CheckpointPath() const { return dir_ + "/checkpoint.bin"; }
 

@@ -154,6 +154,12 @@ void TrainerSettings::Validate() const {
   if (eps_resolution_per_std != 0 && eps_resolution_per_std != 1) {
     Range("eps_resolution_per_std", "0 or 1", std::to_string(eps_resolution_per_std));
   }
+  if (eps_aggregation != "joint" && eps_aggregation != "per-dim") {
+    Range("eps_aggregation", "joint or per-dim", eps_aggregation);
+  }
+  if (eps_pi_reference != "collectors" && eps_pi_reference != "bc") {
+    Range("eps_pi_reference", "collectors or bc", eps_pi_reference);
+  }
   AtLeast("max_nan_failures", max_nan_failures, 1);
 }
 

@@ -64,6 +64,10 @@ struct TrainerSettings {
   double eps_resolution = 0.1;          // s of the smoothed TV (estimators/model_error.h) for eps_m, eps_m', E_j ...
   int eps_resolution_per_std = 0;       // ... in target units (0), or s times each output's std over D_env (1):
                                         // with many outputs of different scales (MuJoCo) a fixed s saturates TV at 1.
+  std::string eps_aggregation = "joint"; // Model errors over the outputs: joint (Monte Carlo TV of the joint law)
+                                        // or per-dim (the closed-form upper bound from per-dimension terms).
+  std::string eps_pi_reference = "collectors";  // pi_D for eps_pi: the policies that collected each D_env step
+                                        // (exact), or bc: one behaviour-cloned Gaussian on all of D_env (Figure 12).
 
   // Safety.
   int max_nan_failures = 5;             // Consecutive non-finite updates tolerated before the run stops.
@@ -122,6 +126,10 @@ void VisitSettings(TrainerSettings& s, Visitor&& v) {
   v("eps-resolution", s.eps_resolution, "resolution s of the smoothed-TV model errors (eps_m, eps_m', E_j), > 0");
   v("eps-resolution-per-std", s.eps_resolution_per_std,
     "0: s in target units; 1: s times each output's standard deviation over D_env");
+  v("eps-aggregation", s.eps_aggregation,
+    "model errors over the outputs: joint (Monte Carlo TV) | per-dim (closed-form upper bound from per-dimension TVs)");
+  v("eps-pi-reference", s.eps_pi_reference,
+    "pi_D of eps_pi: collectors (the policy that collected each D_env step) | bc (behaviour cloning, Figure 12)");
   v("max-nan-failures", s.max_nan_failures, "consecutive non-finite updates before the run stops");
 }
 

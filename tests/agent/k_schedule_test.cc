@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
+#include "bounds/choose_k.h"
 #include "bounds/depth_aware.h"
 
 namespace m3po::agent {
@@ -111,6 +113,84 @@ TEST(KScheduleTest, BoundNeedsEstimatesAndKeepsKBetweenChoices) {
   }
   EXPECT_EQ(s.At(3, nullptr, 0.9, 7).k, 7);   // Not a choice epoch: keeps the previous k.
   EXPECT_EQ(s.At(3, nullptr, 0.9, 70).k, 10); // Clamped to kmax.
+}
+
+// Hand-made estimates for the bound schedule's rules (Decide).
+Estimates Est(double eps_pi, double eps_pi_se, double eps_m_prime, double eps_m_prime_se) {
+  Estimates e;
+  e.eps_pi = eps_pi;
+  e.eps_pi_std_error = eps_pi_se;
+  e.eps_m_prime = eps_m_prime;
+  e.eps_m_prime_std_error = eps_m_prime_se;
+  return e;
+}
+
+TEST(KScheduleDecideReasonTest, ChoosesTheBoundsArgminWhenItIsBelowTheTrivialBoundAndTheEstimatesMoved) {
+  const KSchedule s = KSchedule::Parse("bound:kmax=10");
+  const double gamma = 0.9;
+  const Estimates now = Est(0.2, 0.01, 0.05, 0.01), last = Est(0.3, 0.01, 0.05, 0.01);
+  bounds::BoundInputs in;
+  in.gamma = gamma;
+  in.eps_pi = 0.2;
+  in.eps_m_prime = 0.05;
+  const bounds::KChoice want = bounds::ChooseK(bounds::Theorem::kT3, bounds::Form::kTight, in, 10);
+  ASSERT_GT(want.k, 1);  // so that keeping k = 1 and choosing differ
+  ASSERT_FALSE(want.vacuous);
+  const KDecision d = s.Decide(0, now, gamma, 1, &last);
+  EXPECT_EQ(d.reason, "chosen");
+  EXPECT_EQ(d.k, want.k);
+  EXPECT_DOUBLE_EQ(d.discrepancy, want.discrepancy);
+  EXPECT_NEAR(d.trivial, 20.0, 1e-12);
+  EXPECT_FALSE(d.vacuous);
+  EXPECT_EQ(s.Decide(0, now, gamma, 1).reason, "chosen");  // no previous estimates: nothing says it is noise
+  Estimates first;  // all nan: the first epoch's "previous"
+  EXPECT_EQ(s.Decide(0, now, gamma, 1, &first).reason, "chosen");
+}
+
+TEST(KScheduleDecideReasonTest, VacuousBoundKeepsThePreviousK) {
+  const KSchedule s = KSchedule::Parse("bound:kmax=10");
+  // Both TVs at 1: every per-step bound of the tight form is capped at 2, C = 2 r_max / (1 - gamma).
+  const Estimates now = Est(1.0, 0.001, 1.0, 0.001), last = Est(0.5, 0.001, 0.5, 0.001);
+  const KDecision d = s.Decide(0, now, 0.99, 4, &last);
+  EXPECT_EQ(d.reason, "vacuous");
+  EXPECT_EQ(d.k, 4);
+  EXPECT_TRUE(d.vacuous);
+  EXPECT_GE(d.discrepancy, d.trivial * (1 - 1e-9));
+  EXPECT_NEAR(d.trivial, 200.0, 1e-11);
+}
+
+TEST(KScheduleDecideReasonTest, EstimatesWithinTheirStandardErrorsKeepThePreviousK) {
+  const KSchedule s = KSchedule::Parse("bound:kmax=10");
+  const double gamma = 0.9;
+  const Estimates now = Est(0.2, 0.01, 0.05, 0.01);
+  const Estimates close = Est(0.205, 0.01, 0.045, 0.01), pi_moved = Est(0.25, 0.01, 0.05, 0.01),
+                  m_moved = Est(0.2, 0.01, 0.08, 0.01), same = Est(0.2, 0.01, 0.05, 0.01);
+  // Both moved by less than their standard errors: no signal.
+  KDecision d = s.Decide(0, now, gamma, 1, &close);
+  EXPECT_EQ(d.reason, "no-signal");
+  EXPECT_EQ(d.k, 1);
+  EXPECT_FALSE(d.vacuous);
+  EXPECT_TRUE(std::isfinite(d.discrepancy));
+  // Either one moving beyond its standard error is signal.
+  EXPECT_EQ(s.Decide(0, now, gamma, 1, &pi_moved).reason, "chosen");
+  EXPECT_EQ(s.Decide(0, now, gamma, 1, &m_moved).reason, "chosen");
+  EXPECT_EQ(s.Decide(0, now, gamma, 1, &same).reason, "no-signal");
+  // An unknown standard error says nothing is noise.
+  EXPECT_EQ(s.Decide(0, Est(0.2, kNotMeasured, 0.05, 0.01), gamma, 1, &same).reason, "chosen");
+}
+
+TEST(KScheduleDecideReasonTest, NotReadyAndNotDueKeepThePreviousKAndOtherSchedulesSaySchedule) {
+  const KSchedule s = KSchedule::Parse("bound:kmax=10,every=2");
+  const Estimates now = Est(0.2, 0.01, 0.05, 0.01);
+  KDecision d = s.Decide(1, now, 0.9, 3);
+  EXPECT_EQ(d.reason, "not-due");
+  EXPECT_EQ(d.k, 3);
+  EXPECT_TRUE(std::isnan(d.discrepancy));
+  d = s.Decide(2, Est(kNotMeasured, 0.01, 0.05, 0.01), 0.9, 3);
+  EXPECT_EQ(d.reason, "not-ready");
+  EXPECT_EQ(d.k, 3);
+  EXPECT_EQ(KSchedule::Parse("fixed:5").Decide(0, now, 0.9, 3).reason, "schedule");
+  EXPECT_EQ(KSchedule::Parse("fixed:5").Decide(0, now, 0.9, 3).k, 5);
 }
 
 TEST(KScheduleTest, ToStringRoundTrips) {

@@ -5,11 +5,13 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "agent/trainer.h"
+#include "estimators/gaussian.h"
 
 #include "tiny_trainer_settings.h"
 
@@ -88,6 +90,7 @@ TEST(KScheduleDecideTest, Theorem7NeedsRewardErrorAndRMax) {
 struct BoundRun {
   Estimates estimates;
   int want_k = 0;
+  std::string want_reason;
   std::map<std::string, std::vector<std::string>> cols;
 };
 
@@ -99,7 +102,9 @@ BoundRun RunWithBound(const std::string& schedule, const std::string& name) {
   t.Run(nullptr, 1);
   BoundRun r;
   r.estimates = t.estimates();
-  r.want_k = KSchedule::Parse(schedule).Decide(1, r.estimates, s.gamma, 1).k;
+  const KDecision want = KSchedule::Parse(schedule).Decide(1, r.estimates, s.gamma, 1);
+  r.want_k = want.k;
+  r.want_reason = want.reason;
   t.Run(nullptr);
   r.cols = Columns(d + "/progress.csv");
   return r;
@@ -119,6 +124,15 @@ TEST(TrainerEstimatesTest, ShortM3poRunLogsEstimatesAndTheBoundK) {
   ASSERT_EQ(cols["k"].size(), 2u);
   EXPECT_EQ(cols["k"][0], "1");  // Before the first estimates.
   EXPECT_EQ(cols["k"][1], std::to_string(run.want_k));
+  ASSERT_EQ(cols["k_reason"].size(), 2u);
+  EXPECT_EQ(cols["k_reason"][0], "not-ready");
+  EXPECT_EQ(cols["k_reason"][1], run.want_reason);
+  EXPECT_EQ(cols["bound"][0], "nan");
+  EXPECT_EQ(cols["vacuous"][0], "nan");
+  EXPECT_TRUE(cols["vacuous"][1] == "0" || cols["vacuous"][1] == "1") << cols["vacuous"][1];
+  EXPECT_TRUE(std::isfinite(std::stod(cols["bound"][1])));
+  EXPECT_TRUE(std::isfinite(e.eps_pi_std_error));
+  EXPECT_GE(e.eps_pi_std_error, 1.0 / 128);  // floored at the Monte Carlo resolution
   for (const char* name : {"eps_m", "eps_pi", "eps_m_prime"}) {
     for (const std::string& cell : cols[name]) {
       const double v = std::stod(cell);
@@ -193,6 +207,76 @@ TEST(EpsMHoldoutTest, IsAFixedShareOfTheStepsIndependentOfOrder) {
     both += IsEpsMHoldout(i, 0.1) && IsEpsMHoldout(i + 1, 0.1);
   }
   EXPECT_NEAR(static_cast<double>(both) / first, 0.1, 0.01);
+}
+
+// D_env's steps are tagged with the policy that collected them: uniform for the
+// random steps, then pi_phi's pre-tanh Gaussian as it acted; eps_pi is measured
+// against them, or against a behaviour-cloned pi_D with eps_pi_reference = bc.
+TEST(TrainerEstimatesTest, EveryStepIsTaggedWithThePolicyThatCollectedIt) {
+  const auto run = [](const std::string& reference) {
+    TrainerSettings s = Short("m3po");
+    s.epochs = 1;
+    s.eps_pi_reference = reference;
+    auto t = std::make_unique<Trainer>(s, TempDir("collectors_" + reference));
+    t->Run(nullptr);
+    return t;
+  };
+  const std::unique_ptr<Trainer> t = run("collectors");
+  const CollectionRecord& c = t->estimator()->collection();
+  ASSERT_EQ(c.NumSteps(), t->samples());
+  const MetaPolicySettings policy;
+  for (long i = 0; i < c.NumSteps(); ++i) {
+    ASSERT_EQ(c.IsUniform(i), i < t->settings().random_steps) << "step " << i;
+    if (c.IsUniform(i)) continue;
+    ASSERT_TRUE(c.Mean(i).allFinite());
+    // The head bounds log-std softly in [min_log_std, max_log_std].
+    ASSERT_GE(c.LogStd(i).minCoeff(), policy.min_log_std - 1e-4);
+    ASSERT_LE(c.LogStd(i).maxCoeff(), policy.max_log_std + 1e-4);
+  }
+  // The last step acted one policy update ago (updates follow the step), so its recorded
+  // Gaussian is pi_phi's at that step's history up to that update: the record is aligned with
+  // the windows eps_pi reads.
+  const long last = c.NumSteps() - 1;
+  TransitionBatch b;
+  b.Resize(t->d_env().layout(), 1);
+  t->d_env().FillTransition(t->d_env().StepAt(last), b, 0);
+  Eigen::MatrixXf mean, log_std;
+  t->sac().GaussianParams(b.window, b.obs, &mean, &log_std);
+  Eigen::VectorXd lower(1), upper(1);
+  estimators::TvBoundsRows(c.Mean(last).transpose().cast<double>(), c.LogStd(last).transpose().cast<double>(),
+                           mean.cast<double>(), log_std.cast<double>(), lower, upper);
+  EXPECT_LT(upper(0), 0.05);
+  const Estimates& e = t->estimates();
+  EXPECT_TRUE(std::isfinite(e.eps_pi));
+  EXPECT_TRUE(std::isfinite(e.eps_pi_tv_mean_std_error));
+  const std::unique_ptr<Trainer> bc = run("bc");
+  EXPECT_TRUE(std::isfinite(bc->estimates().eps_pi));
+  EXPECT_NE(bc->estimates().eps_pi_tv_mean, e.eps_pi_tv_mean);
+  // Measuring never changes training: the same returns either way.
+  EXPECT_EQ(bc->d_env().NumSteps(), t->d_env().NumSteps());
+  EXPECT_EQ(bc->sac().EncodeState(), t->sac().EncodeState());
+}
+
+// eps_aggregation = per-dim reports the closed-form upper bound from per-dimension TVs in place of
+// the joint Monte Carlo TV, on the same rows and draws: never below it beyond the Monte Carlo noise.
+TEST(TrainerEstimatesTest, PerDimensionAggregationBoundsTheJointModelErrors) {
+  const auto measure = [](const std::string& aggregation) {
+    TrainerSettings s = Short("m3po");
+    s.epochs = 1;
+    s.eps_aggregation = aggregation;
+    Trainer t(s, TempDir("aggregation_" + aggregation));
+    t.Run(nullptr);
+    return t.estimates();
+  };
+  const Estimates joint = measure("joint"), per_dim = measure("per-dim");
+  ASSERT_TRUE(std::isfinite(joint.eps_m_prime));
+  EXPECT_GE(per_dim.eps_m_prime, joint.eps_m_prime - 4 * joint.eps_m_prime_std_error);
+  EXPECT_GE(per_dim.eps_m, joint.eps_m - 4 * joint.eps_m_std_error);
+  EXPECT_NE(per_dim.eps_m_prime, joint.eps_m_prime);
+  EXPECT_EQ(per_dim.eps_pi, joint.eps_pi);  // eps_pi is not a model error
+  ASSERT_EQ(per_dim.eps_m_prime_by_depth.size(), joint.eps_m_prime_by_depth.size());
+  for (size_t j = 0; j < joint.eps_m_prime_by_depth.size(); ++j)
+    EXPECT_GE(per_dim.eps_m_prime_by_depth[j], joint.eps_m_prime_by_depth[j] - 0.05) << "depth " << j + 1;
 }
 
 TEST(TrainerEstimatesTest, PearlLeavesTheEstimatesNan) {

@@ -47,6 +47,10 @@ TEST(TrainerSettingsTest, ValidateNamesTheParameter) {
   s = TrainerSettings();
   s.k_schedule = "fixed:0";
   EXPECT_NE(ErrorOf([&] { s.Validate(); }).find("k-schedule"), std::string::npos);
+  s = TrainerSettings();
+  EXPECT_EQ(s.eps_pi_reference, "collectors");
+  s.eps_pi_reference = "gaussian";
+  EXPECT_NE(ErrorOf([&] { s.Validate(); }).find("eps_pi_reference"), std::string::npos);
 }
 
 TEST(TrainerSettingsTest, IniRoundTripsEverySetting) {

@@ -113,6 +113,16 @@ TEST(TrainerTest, OracleModelRunResumesIdentically) {
   ExpectResumedRunEqualsUninterrupted(s, "oracle");
 }
 
+// The bound schedule reads the previous epoch's estimates (the no-signal rule), and both
+// pi_D references keep their state (the collection record, or the cloned pi_D) in the checkpoint.
+TEST(TrainerTest, BoundScheduleRunsResumeIdenticallyWithEitherPiDReference) {
+  TrainerSettings s = Tiny("m3po");
+  s.k_schedule = "bound:kmax=3";
+  ExpectResumedRunEqualsUninterrupted(s, "bound_collectors");
+  s.eps_pi_reference = "bc";
+  ExpectResumedRunEqualsUninterrupted(s, "bound_bc");
+}
+
 INSTANTIATE_TEST_SUITE_P(Algos, ResumeTest,
                          ::testing::Values("pearl", "pearl-vanilla", "m3po", "m2po", "sac", "mbpo"));
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 
@@ -37,6 +38,22 @@ TEST(ProgressLogTest, ReadsEveryRequiredColumnAndIgnoresExtras) {
   EXPECT_EQ("m3po", r.algo);
   EXPECT_EQ("point-mass", r.env);
   EXPECT_TRUE(std::isnan(rows[0].eps_pi));  // "nan": not measured.
+}
+
+// The trainer's k schedule columns (a string k_reason, a 0/1/nan vacuous) are extras
+// like any other; logs without them (the fixtures above) read as before.
+TEST(ProgressLogTest, ReadsLogsWithTheKReasonColumns) {
+  const std::string path = ::testing::TempDir() + "/progress_k_reason.csv";
+  std::ofstream(path) << "samples,epoch,return_mean,return_std,eps_m,eps_pi,eps_m_prime,slope,k,seed,algo,env,"
+                         "k_reason,bound,vacuous\n"
+                         "1000,0,1.5,0.5,nan,nan,nan,nan,1,0,m3po,point-mass,not-ready,nan,nan\n"
+                         "2000,1,2.5,0.5,0.3,0.2,0.4,nan,1,0,m3po,point-mass,no-signal,12.5,0\n";
+  const std::vector<ProgressRow> rows = ReadProgressLog(path);
+  ASSERT_EQ(2u, rows.size());
+  EXPECT_EQ(2000, rows[1].samples);
+  EXPECT_EQ(0.2, rows[1].eps_pi);
+  EXPECT_TRUE(std::isnan(rows[1].slope));
+  EXPECT_EQ("point-mass", rows[1].env);
 }
 
 TEST(ProgressLogTest, NanIsAllowedForK) {
