@@ -12,14 +12,14 @@ namespace m3po::bounds {
 namespace {
 
 TEST(TrivialBoundTest, IsTwoRMaxPlusEpsROverOneMinusGamma) {
-  EXPECT_DOUBLE_EQ(TrivialBound(0.9, 1.0, 0.0), 20.0);
-  EXPECT_DOUBLE_EQ(TrivialBound(0.99, 3.0, 0.5), 650.0);  // (6 + 0.5) / 0.01
+  EXPECT_NEAR(TrivialBound(0.9, 1.0, 0.0), 20.0, 20.0 * 1e-14);
+  EXPECT_NEAR(TrivialBound(0.99, 3.0, 0.5), 650.0, 650.0 * 1e-14);  // (6 + 0.5) / 0.01, 1 - 0.99 rounded
   BoundInputs in;
   in.gamma = 0.9;
   in.r_max = 2.0;
   in.eps_r = 1.0;
-  EXPECT_DOUBLE_EQ(TrivialBound(Theorem::kT3, in), 40.0);  // Theorem 3 reads no eps_r.
-  EXPECT_DOUBLE_EQ(TrivialBound(Theorem::kT7, in), 50.0);
+  EXPECT_NEAR(TrivialBound(Theorem::kT3, in), 40.0, 40.0 * 1e-14);  // Theorem 3 reads no eps_r.
+  EXPECT_NEAR(TrivialBound(Theorem::kT7, in), 50.0, 50.0 * 1e-14);
   DepthAwareInputs d;
   d.gamma = 0.5;
   d.r_max = 1.0;
@@ -45,11 +45,15 @@ TEST(TrivialBoundTest, ChooseKFlagsTheTightFormAtItsCapAndNotBelow) {
   BoundInputs in;
   in.gamma = 0.9;
   in.eps_pi = 1.0;
-  in.eps_m_prime = 0.999;
+  in.eps_m_prime = 1.0;
   KChoice c = ChooseK(Theorem::kT3, Form::kTight, in, 10);
-  EXPECT_DOUBLE_EQ(c.trivial, 20.0);
+  EXPECT_NEAR(c.trivial, 20.0, 20.0 * 1e-14);
   EXPECT_NEAR(c.discrepancy, 20.0, 20.0 * 1e-9);
   EXPECT_TRUE(c.vacuous);
+  in.eps_m_prime = 0.999;
+  c = ChooseK(Theorem::kT3, Form::kTight, in, 10);
+  EXPECT_NEAR(c.discrepancy, 20.0 - 0.9 * 0.002, 1e-9);  // gamma (2 - 2 eps_m') below at t = 1
+  EXPECT_FALSE(c.vacuous);
   in.eps_pi = 0.01;
   in.eps_m_prime = 0.005;
   c = ChooseK(Theorem::kT3, Form::kTight, in, 10);

@@ -43,8 +43,10 @@ TEST(UniformPolicyTest, KlMatchesBruteForceIntegration) {
     const double mu = mean(i, 0), sigma = std::exp(log_std(i, 0));
     const double want = Simpson(
         [&](double u) {
+          // log N(u; mu, sigma^2) written out: the density itself underflows in the tails.
+          const double z = (u - mu) / sigma, log_p = -0.5 * z * z - std::log(sigma) - 0.5 * std::log(2 * M_PI);
           const double q = UniformPreTanh(u);
-          return q > 0 ? q * (std::log(q) - std::log(Density(u, mu, sigma))) : 0.0;
+          return q > 0 ? q * (std::log(q) - log_p) : 0.0;
         },
         -30, 30, 200000);
     EXPECT_NEAR(kl(i), want, 1e-8) << "row " << i;
