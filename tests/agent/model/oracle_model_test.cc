@@ -13,21 +13,16 @@ namespace {
 // observation and reward, to the bit (float rounding of the rollout's rows aside).
 void ExpectReplaysTheRealSteps(Recorded& rec, OracleModel& oracle) {
   const long n = rec.d_env.NumSteps();
-  std::vector<StepIndex> starts;
-  Eigen::MatrixXf obs(n, rec.layout.obs_dim), act(n, rec.layout.act_dim), next(n, rec.layout.obs_dim);
+  const OneStepBranches b = rec.Branches();
+  Eigen::MatrixXf next(n, rec.layout.obs_dim);
   Eigen::VectorXf r(n);
-  for (long i = 0; i < n; ++i) {
-    starts.push_back(rec.d_env.StepAt(i));
-    obs.row(i) = rec.d_env.Observation(starts[i].episode, starts[i].t).transpose();
-    act.row(i) = rec.actions[i].transpose().cast<float>();
-  }
-  oracle.BeginBranches(rec.d_env, starts);
+  oracle.BeginBranches(rec.d_env, b.starts);
   HistoryWindows windows;
   windows.Resize(rec.layout, static_cast<int>(n));
   std::mt19937_64 unused(0);
   // The float action differs from the double one by its rounding, so compare
   // with a tolerance of that size times the step's sensitivity (point-mass: linear, O(1)).
-  oracle.Sample(windows, obs, act, unused, &next, &r);
+  oracle.Sample(windows, b.obs, b.act, unused, &next, &r);
   for (long i = 0; i < n; ++i) {
     EXPECT_NEAR(r(i), rec.rewards[i], 1e-5) << "step " << i;
     EXPECT_TRUE(next.row(i).isApprox(rec.next_obs[i].transpose().cast<float>(), 1e-5f)) << "step " << i;

@@ -14,7 +14,14 @@
 
 namespace m3po::agent {
 
-// Two point-mass episodes of `steps` uniformly random steps.
+// Every recorded step as a one-step branch with its real action.
+struct OneStepBranches {
+  std::vector<StepIndex> starts;
+  Eigen::MatrixXf obs, act;
+};
+
+// Two point-mass episodes of `steps` uniformly random steps; `also`, when
+// given, is handed every step before it is taken, as the trainer does.
 struct Recorded {
   std::unique_ptr<envs::Env> env = envs::MakeEnv("point-mass");
   WindowLayout layout{env->Spec().obs_dim, env->Spec().act_dim, 4};
@@ -23,7 +30,7 @@ struct Recorded {
   std::vector<Eigen::VectorXd> actions, next_obs;
   std::vector<double> rewards;
 
-  explicit Recorded(int steps) {
+  explicit Recorded(int steps, RolloutModel* also = nullptr) {
     std::mt19937_64 rng(3);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     for (int e = 0; e < 2; ++e) {
@@ -32,6 +39,7 @@ struct Recorded {
         Eigen::VectorXd a(layout.act_dim);
         for (int d = 0; d < layout.act_dim; ++d) a(d) = u(rng);
         oracle.BeforeEnvStep(*env, a);
+        if (also) also->BeforeEnvStep(*env, a);
         const envs::StepResult& r = env->Step(a);
         d_env.Append(a.cast<float>(), static_cast<float>(r.reward), r.obs.cast<float>(), r.terminated);
         actions.push_back(a);
@@ -39,6 +47,17 @@ struct Recorded {
         rewards.push_back(r.reward);
       }
     }
+  }
+
+  OneStepBranches Branches() const {
+    const long n = d_env.NumSteps();
+    OneStepBranches b{{}, Eigen::MatrixXf(n, layout.obs_dim), Eigen::MatrixXf(n, layout.act_dim)};
+    for (long i = 0; i < n; ++i) {
+      b.starts.push_back(d_env.StepAt(i));
+      b.obs.row(i) = d_env.Observation(b.starts[i].episode, b.starts[i].t).transpose();
+      b.act.row(i) = actions[i].transpose().cast<float>();
+    }
+    return b;
   }
 };
 

@@ -35,37 +35,19 @@ class ConstantModel final : public RolloutModel {
 // Every recorded step as a one-step branch with its real action: the true
 // part must be the environment's, the other part the learned model's.
 void ExpectSplit(SplitOracleModel::TruePart part) {
-  Recorded rec(20);
   auto learned = std::make_unique<ConstantModel>();
   ConstantModel* learned_view = learned.get();
-  auto oracle = std::make_unique<OracleModel>("point-mass");
-  // The split model records D_env through BeforeEnvStep, as the trainer calls it.
-  SplitOracleModel split(std::move(learned), std::move(oracle), part);
-  {
-    std::unique_ptr<envs::Env> env = envs::MakeEnv("point-mass");
-    long i = 0;
-    for (int e = 0; e < 2; ++e) {
-      env->Reset(100 + e);
-      for (int t = 0; t < 20; ++t, ++i) {
-        split.BeforeEnvStep(*env, rec.actions[i]);
-        env->Step(rec.actions[i]);
-      }
-    }
-  }
+  SplitOracleModel split(std::move(learned), std::make_unique<OracleModel>("point-mass"), part);
+  Recorded rec(20, &split);
   const long n = rec.d_env.NumSteps();
-  std::vector<StepIndex> starts;
-  Eigen::MatrixXf obs(n, rec.layout.obs_dim), act(n, rec.layout.act_dim), next(n, rec.layout.obs_dim);
+  const OneStepBranches b = rec.Branches();
+  Eigen::MatrixXf next(n, rec.layout.obs_dim);
   Eigen::VectorXf r(n);
-  for (long i = 0; i < n; ++i) {
-    starts.push_back(rec.d_env.StepAt(i));
-    obs.row(i) = rec.d_env.Observation(starts[i].episode, starts[i].t).transpose();
-    act.row(i) = rec.actions[i].transpose().cast<float>();
-  }
-  split.BeginBranches(rec.d_env, starts);
+  split.BeginBranches(rec.d_env, b.starts);
   HistoryWindows windows;
   windows.Resize(rec.layout, static_cast<int>(n));
   std::mt19937_64 rng(5), expected_rng(5);
-  split.Sample(windows, obs, act, rng, &next, &r);
+  split.Sample(windows, b.obs, b.act, rng, &next, &r);
   expected_rng();  // Only the learned model drew.
   EXPECT_EQ(rng(), expected_rng());
   for (long i = 0; i < n; ++i) {
@@ -89,7 +71,6 @@ TEST(SplitOracleModel, TrueNextObservationsWithTheLearnedRewards) {
 }
 
 TEST(SplitOracleModel, StateRoundTripsBothHalves) {
-  Recorded rec(10);
   auto make = [](std::string learned_state) {
     auto learned = std::make_unique<ConstantModel>();
     learned->state = std::move(learned_state);
@@ -97,12 +78,7 @@ TEST(SplitOracleModel, StateRoundTripsBothHalves) {
                                               SplitOracleModel::TruePart::kReward);
   };
   auto a = make("weights of a");
-  std::unique_ptr<envs::Env> env = envs::MakeEnv("point-mass");
-  env->Reset(100);
-  for (int t = 0; t < 10; ++t) {
-    a->BeforeEnvStep(*env, rec.actions[t]);
-    env->Step(rec.actions[t]);
-  }
+  Recorded rec(10, a.get());
   const std::string bytes = a->EncodeState();
   auto b = make("other");
   b->DecodeState(bytes, "test");
