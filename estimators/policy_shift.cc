@@ -18,12 +18,24 @@ Eigen::MatrixXd Rows(const MatrixRef& m, const std::vector<Eigen::Index>& rows) 
   return out;
 }
 
+// The log-stds of the Gaussians seen through N(0, s^2) jitter: log sqrt(sigma^2 + s^2).
+Eigen::MatrixXd Jittered(const Eigen::MatrixXd& log_std, double s) {
+  if (s == 0.0) return log_std;
+  return (0.5 * ((2.0 * log_std.array()).exp() + s * s).log()).matrix();
+}
+
 }  // namespace
 
 void PolicyShiftSettings::Validate() const {
   if (!(quantile > 0.0 && quantile < 1.0)) {
     std::ostringstream msg;
     msg << "quantile must be in (0, 1), got " << quantile;
+    throw std::invalid_argument(msg.str());
+  }
+  if (!(resolution >= 0.0 && resolution <= UniformPreTanhLaw::kMaxResolution)) {
+    std::ostringstream msg;
+    msg << "resolution must be in [0, " << UniformPreTanhLaw::kMaxResolution << "] (pre-tanh units), got "
+        << resolution;
     throw std::invalid_argument(msg.str());
   }
   if (mc_samples < 2) {
@@ -53,8 +65,9 @@ PolicyShiftEstimate EstimatePolicyShiftToCollectors(const MatrixRef& mean_pi, co
   const Eigen::Index n = mean_pi.rows();
   Eigen::VectorXd kl(n), lower(n), upper(n), tv(n), se(n);
   if (!gauss.empty()) {
-    const Eigen::MatrixXd mp = Rows(mean_pi, gauss), lp = Rows(log_std_pi, gauss);
-    const Eigen::MatrixXd mc = Rows(mean_c, gauss), lc = Rows(log_std_c, gauss);
+    const double s = settings.resolution;
+    const Eigen::MatrixXd mp = Rows(mean_pi, gauss), lp = Jittered(Rows(log_std_pi, gauss), s);
+    const Eigen::MatrixXd mc = Rows(mean_c, gauss), lc = Jittered(Rows(log_std_c, gauss), s);
     const Eigen::Index g = mp.rows();
     Eigen::VectorXd a(g), b(g), c(g), d(g), e(g);
     // Definition 2 writes D_TV(pi_D || pi_phi); KL in the same order.
@@ -67,11 +80,12 @@ PolicyShiftEstimate EstimatePolicyShiftToCollectors(const MatrixRef& mean_pi, co
     }
   }
   if (!unif.empty()) {
-    const Eigen::MatrixXd mp = Rows(mean_pi, unif), lp = Rows(log_std_pi, unif);
+    const UniformPreTanhLaw law(settings.resolution);
+    const Eigen::MatrixXd mp = Rows(mean_pi, unif), lp = Jittered(Rows(log_std_pi, unif), settings.resolution);
     const Eigen::Index u = mp.rows();
     Eigen::VectorXd a(u), d(u), e(u);
-    KlUniformRows(mp, lp, a);
-    TvUniformMonteCarloRows(mp, lp, settings.mc_samples, rng, d, e);
+    KlUniformRows(mp, lp, a, law);
+    TvUniformMonteCarloRows(mp, lp, settings.mc_samples, rng, d, e, law);
     for (Eigen::Index i = 0; i < u; ++i) {
       const Eigen::Index r = unif[static_cast<size_t>(i)];
       kl(r) = a(i), tv(r) = d(i), se(r) = e(i);

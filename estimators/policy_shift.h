@@ -17,6 +17,12 @@ struct PolicyShiftSettings {
   // Monte Carlo draws per history for the TV estimate, >= 2. Per-history
   // standard error <= 0.5 / sqrt(mc_samples) (0.044 at 128).
   int mc_samples = 128;
+  // Resolution s of the TV, in pre-tanh action units: both policies' actions
+  // seen through N(0, s^2) jitter added before tanh (a post-processing, so by
+  // data processing never above the unsmoothed TV). 0: Definition 2 as printed.
+  // A Gaussian head N(mu, sigma^2) becomes N(mu, sigma^2 + s^2) exactly; the
+  // uniform policy becomes UniformPreTanhLaw(s). In [0, UniformPreTanhLaw::kMaxResolution].
+  double resolution = 0.0;
 
   // Throws std::invalid_argument naming the parameter and its range.
   void Validate() const;
@@ -50,7 +56,8 @@ PolicyShiftEstimate EstimatePolicyShift(const MatrixRef& mean_pi, const MatrixRe
 // where uniform(i) is non-zero, else the Gaussian (mean_c, log_std_c) row i;
 // rows of mean_c and log_std_c with uniform(i) set are not read. On uniform rows
 // kl is KlUniformRows, tv is TvUniformMonteCarloRows, tv_lower is the trivial 0
-// and tv_upper the Pinsker / Bretagnolle-Huber bound on that kl. With no
+// and tv_upper the Pinsker / Bretagnolle-Huber bound on that kl. With a
+// resolution s > 0 every quantity is that of the jittered laws. With no
 // uniform row it is EstimatePolicyShift (the same draws from rng). Why the mean
 // bounds the shift to D_env's mixture from above: docs/estimators.md.
 PolicyShiftEstimate EstimatePolicyShiftToCollectors(const MatrixRef& mean_pi, const MatrixRef& log_std_pi,

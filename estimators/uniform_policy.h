@@ -10,6 +10,7 @@
 #pragma once
 
 #include <random>
+#include <vector>
 
 #include "estimators/gaussian.h"
 
@@ -19,19 +20,50 @@ namespace m3po::estimators {
 // log(sech^2(u) / 2), stable for large |u|.
 double LogUniformPreTanhDensity(double u);
 
-// Per row: KL(U || N(mean, diag(exp(log_std)^2))), nats, in closed form. Per
-// dimension, with E_U[u] = 0 and E_U[u^2] = pi^2 / 12 (logistic, scale 1/2)
-// and the logistic's entropy log(1/2) + 2:
-//   KL_d = log sigma + (pi^2 / 12 + mu^2) / (2 sigma^2) + log(2 pi) / 2 - 2 + log 2.
-void KlUniformRows(const MatrixRef& mean, const MatrixRef& log_std, Eigen::Ref<Eigen::VectorXd> kl);
+// The uniform policy's pre-tanh law seen through N(0, s^2) jitter of the
+// pre-tanh action (resolution s; s = 0 is the law itself): per dimension the
+// density f_s = (sech^2 / 2) * N(0, s^2), mean 0, variance pi^2 / 12 + s^2.
+// For s > 0, log f_s is tabulated once on a grid (trapezoid quadrature of the
+// convolution, accurate to ~1e-6 relative) and interpolated linearly (error
+// below 3e-5 in log f_s: |(log f_s)''| <= 2); beyond the grid, where f_s
+// holds less than e^-40 of its mass, it goes on with the grid's last slope.
+class UniformPreTanhLaw {
+ public:
+  static constexpr double kMaxResolution = 10.0;  // Pre-tanh units: tanh(10) = 1 - 4e-9.
 
-// Monte Carlo TV per row between N(mean, diag(sigma^2)) and U, unbiased, with
-// its standard error: TV = E_m[|p - q| / (p + q)], m = (p + q) / 2, each of
-// `samples` draws a pair x_p ~ N, x_q ~ U (pre-tanh) and averages
-// |tanh(L/2)| at both (L = log p - log q), as TvMonteCarloRows does. Consumes
-// rows * samples * dims normals and as many uniforms from rng; samples >= 2.
+  // Throws std::invalid_argument unless 0 <= resolution <= kMaxResolution.
+  explicit UniformPreTanhLaw(double resolution = 0.0);
+
+  double resolution() const { return s_; }
+  double LogDensity(double u) const;
+  // Differential entropy of one dimension, nats (s = 0: 2 - log 2).
+  double Entropy() const { return entropy_; }
+
+ private:
+  double s_;
+  double lo_ = 0, step_ = 0;  // The grid: u_j = lo_ + j step_.
+  std::vector<double> log_f_;
+  double entropy_;
+};
+
+// Per row: KL(U || N(mean, diag(exp(log_std)^2))), nats, U the `law`. Per
+// dimension, with E_U[u] = 0, E_U[u^2] = pi^2 / 12 + s^2 (logistic of scale 1/2,
+// plus the jitter) and the law's entropy H (log(1/2) + 2 at s = 0):
+//   KL_d = log sigma + (pi^2 / 12 + s^2 + mu^2) / (2 sigma^2) + log(2 pi) / 2 - H,
+// closed form at s = 0. For the KL between the two laws seen through the same
+// jitter, pass the jittered Gaussian's log-std (log sqrt(sigma^2 + s^2)).
+void KlUniformRows(const MatrixRef& mean, const MatrixRef& log_std, Eigen::Ref<Eigen::VectorXd> kl,
+                   const UniformPreTanhLaw& law = UniformPreTanhLaw());
+
+// Monte Carlo TV per row between N(mean, diag(sigma^2)) and U (the `law`),
+// unbiased, with its standard error: TV = E_m[|p - q| / (p + q)],
+// m = (p + q) / 2, each of `samples` draws a pair x_p ~ N, x_q ~ U (pre-tanh)
+// and averages |tanh(L/2)| at both (L = log p - log q), as TvMonteCarloRows
+// does. Consumes rows * samples * dims normals and as many uniforms from rng
+// (and as many normals again for the jitter when s > 0); samples >= 2.
 void TvUniformMonteCarloRows(const MatrixRef& mean, const MatrixRef& log_std, int samples,
                              std::mt19937_64& rng, Eigen::Ref<Eigen::VectorXd> tv,
-                             Eigen::Ref<Eigen::VectorXd> std_error);
+                             Eigen::Ref<Eigen::VectorXd> std_error,
+                             const UniformPreTanhLaw& law = UniformPreTanhLaw());
 
 }  // namespace m3po::estimators

@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "estimators/policy_shift.h"
 #include "quadrature.h"
@@ -92,6 +95,105 @@ TEST(UniformPolicyTest, MonteCarloTvMatchesBruteForceIn1dAnd2d) {
   Eigen::VectorXd tv2(1), se2(1);
   TvUniformMonteCarloRows(m2, l2, samples, rng, tv2, se2);
   EXPECT_NEAR(tv2(0), want, 5 * se2(0) + 1e-3) << "want " << want;
+}
+
+// The jittered law by brute force: f_s(u) = int sech^2(v)/2 N(u - v; 0, s^2) dv,
+// Simpson on a range that holds the integrand's peak; sech^2 written as 1 / cosh^2,
+// which keeps its tails where 1 - tanh^2 cancels to 0.
+double SmoothedByQuadrature(double u, double s, int n = 400000) {
+  const double lo = std::min(-30.0, u - 12.0 * s - 2.0 * s * s), hi = std::max(30.0, u + 12.0 * s);
+  return Simpson([&](double v) { return 0.5 / (std::cosh(v) * std::cosh(v)) * Density(u - v, 0.0, s); }, lo, hi, n);
+}
+
+TEST(UniformPreTanhLawTest, JitteredLawIsTheConvolutionWithItsMomentsAndEntropy) {
+  const UniformPreTanhLaw exact;
+  EXPECT_EQ(exact.LogDensity(0.7), LogUniformPreTanhDensity(0.7));
+  EXPECT_NEAR(exact.Entropy(), 2.0 - std::log(2.0), 1e-15);
+  for (double s : {0.05, 0.3, 1.0, 4.0, 10.0}) {
+    const UniformPreTanhLaw law(s);
+    for (double u : {0.0, 0.37, -1.3, 4.0, 11.0, -25.0}) {
+      const double want = SmoothedByQuadrature(u, s);
+      EXPECT_NEAR(law.LogDensity(u), std::log(want), 5e-5) << "s " << s << " u " << u;
+    }
+    // Mass 1, mean 0, variance pi^2/12 + s^2 (independent variances add); entropy by
+    // brute force, between the unjittered law's and the Gaussian's of the same variance.
+    const double w = 30.0 + 12.0 * s;
+    const auto f = [&](double u) { return std::exp(law.LogDensity(u)); };
+    EXPECT_NEAR(Simpson(f, -w, w, 200000), 1.0, 1e-6) << s;
+    EXPECT_NEAR(Simpson([&](double u) { return u * f(u); }, -w, w, 200000), 0.0, 1e-9) << s;
+    const double var = M_PI * M_PI / 12.0 + s * s;
+    EXPECT_NEAR(Simpson([&](double u) { return u * u * f(u); }, -w, w, 200000), var, 1e-5 * var) << s;
+    const double h = -Simpson([&](double u) { return f(u) * law.LogDensity(u); }, -w, w, 200000);
+    EXPECT_NEAR(law.Entropy(), h, 1e-6 * std::max(1.0, s * s)) << s;
+    EXPECT_GT(law.Entropy(), 2.0 - std::log(2.0));
+    EXPECT_LT(law.Entropy(), 0.5 * std::log(2.0 * M_PI * M_E * var));
+  }
+  EXPECT_THROW(UniformPreTanhLaw(-0.1), std::invalid_argument);
+  EXPECT_THROW(UniformPreTanhLaw(10.5), std::invalid_argument);
+}
+
+// KL and TV of the jittered laws: the uniform's f_s against N(mu, sigma^2 + s^2),
+// by quadrature of the brute-force f_s.
+TEST(UniformPreTanhLawTest, JitteredKlAndTvMatchBruteForceAndNeverExceedTheUnjittered) {
+  const double mu = 1.2, sigma = 0.2;
+  std::mt19937_64 rng(11);
+  double previous_tv = 1.0;
+  for (double s : {0.0, 0.2, 1.0, 3.0}) {
+    const UniformPreTanhLaw law(s);
+    const double sj = std::sqrt(sigma * sigma + s * s);
+    // f_s once at the outer rule's nodes (brute-force f_s is costly), then Simpson by hand.
+    const double w = 20.0 + 8.0 * s;
+    const int n = 2000;
+    const double step = 2.0 * w / n;
+    double want_tv = 0, want_kl = 0;
+    for (int i = 0; i <= n; ++i) {
+      const double u = -w + i * step, weight = (i == 0 || i == n) ? 1.0 : (i % 2 ? 4.0 : 2.0);
+      const double qu = s == 0 ? UniformPreTanh(u) : SmoothedByQuadrature(u, s, 5000);
+      const double z = (u - mu) / sj, log_p = -0.5 * z * z - std::log(sj) - 0.5 * std::log(2 * M_PI);
+      want_tv += weight * 0.5 * std::fabs(std::exp(log_p) - qu);
+      if (qu > 1e-300) want_kl += weight * qu * (std::log(qu) - log_p);
+    }
+    want_tv *= step / 3.0;
+    want_kl *= step / 3.0;
+    Eigen::MatrixXd mean(1, 1), log_std(1, 1);
+    mean << mu;
+    log_std << std::log(sj);
+    Eigen::VectorXd kl(1), tv(1), se(1);
+    KlUniformRows(mean, log_std, kl, law);
+    EXPECT_NEAR(kl(0), want_kl, 1e-4 * std::max(1.0, want_kl)) << "s " << s;
+    TvUniformMonteCarloRows(mean, log_std, 40000, rng, tv, se, law);
+    EXPECT_NEAR(tv(0), want_tv, 5 * se(0) + 1e-3) << "s " << s << " want " << want_tv;
+    EXPECT_LT(want_tv, previous_tv);  // Data processing: more jitter, less TV.
+    previous_tv = want_tv;
+  }
+}
+
+// Jitter on two Gaussian heads is exact: TV(N(m1, v1 + s^2), N(m2, v2 + s^2)).
+TEST(PolicyShiftToCollectorsTest, ResolutionJittersBothPoliciesBeforeTanh) {
+  const int rows = 200;
+  Eigen::MatrixXd mean_pi = Eigen::MatrixXd::Constant(rows, 1, 0.3), log_std_pi = Eigen::MatrixXd::Constant(rows, 1, -2.0);
+  Eigen::MatrixXd mean_c = Eigen::MatrixXd::Constant(rows, 1, 0.0), log_std_c = Eigen::MatrixXd::Constant(rows, 1, -1.5);
+  PolicyShiftSettings settings;
+  settings.mc_samples = 1000;
+  std::mt19937_64 rng(2);
+  for (double s : {0.0, 0.1, 0.5}) {
+    settings.resolution = s;
+    const double want = TvGaussian1d(0.3, std::sqrt(std::exp(-4.0) + s * s), 0.0, std::sqrt(std::exp(-3.0) + s * s));
+    const PolicyShiftEstimate p =
+        EstimatePolicyShiftToCollectors(mean_pi, log_std_pi, mean_c, log_std_c, Eigen::VectorXi::Zero(rows), settings, rng);
+    EXPECT_NEAR(p.tv.mean, want, 4 * 0.5 / std::sqrt(1000.0 * rows)) << s;
+    EXPECT_LE(p.tv_lower.mean, want + 1e-12) << s;
+    EXPECT_GE(p.tv_upper.mean, want - 1e-12) << s;
+    EXPECT_NEAR(p.kl.mean, KlGaussian1d(0.0, std::sqrt(std::exp(-3.0) + s * s), 0.3, std::sqrt(std::exp(-4.0) + s * s)),
+                1e-12) << s;
+  }
+  settings.resolution = -1;
+  try {
+    EstimatePolicyShiftToCollectors(mean_pi, log_std_pi, mean_c, log_std_c, Eigen::VectorXi::Zero(rows), settings, rng);
+    FAIL() << "a negative resolution was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("resolution"), std::string::npos) << e.what();
+  }
 }
 
 // Known collectors: histories collected by the uniform policy and by a
