@@ -1,7 +1,10 @@
 #include "agent/estimate_study.h"
 
+#include <algorithm>
+
 #include "common/number_format.h"
 #include "estimators/ensemble_error.h"
+#include "estimators/uniform_policy.h"
 
 namespace m3po::agent {
 
@@ -18,28 +21,40 @@ estimators::ModelErrorSettings StudySetting(const estimators::ModelErrorSettings
   return e;
 }
 
-std::vector<StudyRow> MeasureStudy(const std::vector<double>& resolutions, const Eigen::VectorXd& output_std,
-                                   const ElitePredictions& fresh, const ElitePredictions& holdout,
-                                   const DepthRollouts& depth, const estimators::ModelErrorSettings& base,
-                                   std::mt19937_64& rng) {
+PolicyShiftValues PolicyShiftOf(const PolicyHeads& h, const estimators::PolicyShiftSettings& settings,
+                                std::mt19937_64& rng) {
+  const estimators::PolicyShiftEstimate p = estimators::EstimatePolicyShiftToCollectors(
+      h.mean_pi, h.log_std_pi, h.mean_d, h.log_std_d, h.uniform, settings, rng);
+  PolicyShiftValues v;
+  v.eps_pi = p.tv.quantile;
+  v.eps_pi_std_error =
+      std::max((p.tv.quantile_upper - p.tv.quantile_lower) / (2.0 * estimators::kZ95), 1.0 / settings.mc_samples);
+  v.tv_mean = p.tv.mean;
+  v.tv_mean_std_error = p.tv.std_error;
+  v.kl = p.kl.mean;
+  v.kl_std_error = p.kl.std_error;
+  return v;
+}
+
+std::vector<StudyRow> MeasureStudy(const std::vector<double>& resolutions, const StudyInputs& in, std::mt19937_64& rng) {
   std::vector<StudyRow> rows;
   for (double s : resolutions) {
     for (bool per_std : {false, true}) {
-      const estimators::ModelErrorSettings setting = StudySetting(base, s, per_std, output_std);
+      const estimators::ModelErrorSettings setting = StudySetting(in.model_error, s, per_std, in.output_std);
       estimators::ModelErrorEstimate m_fresh, m_hold;
-      if (!fresh.empty()) m_fresh = ModelErrorOf(fresh, setting, rng);
-      if (!holdout.empty()) m_hold = ModelErrorOf(holdout, setting, rng);
-      const std::vector<estimators::ModelErrorEstimate> by_depth = ErrorByDepth(depth, setting, rng);
+      if (!in.fresh.empty()) m_fresh = ModelErrorOf(in.fresh, setting, rng);
+      if (!in.holdout.empty()) m_hold = ModelErrorOf(in.holdout, setting, rng);
+      const std::vector<estimators::ModelErrorEstimate> by_depth = ErrorByDepth(in.depth, setting, rng);
       for (bool per_dim : {false, true}) {
         StudyRow r;
         r.resolution = s;
-        r.per_std = per_std;
+        r.units = per_std ? StudyRow::Units::kPerStd : StudyRow::Units::kTarget;
         r.per_dim = per_dim;
-        if (!holdout.empty()) {
+        if (!in.holdout.empty()) {
           r.eps_m = AggregateOverOutputs(m_hold, per_dim).mean;
           r.eps_m_std_error = AggregateOverOutputs(m_hold, per_dim).std_error;
         }
-        if (!fresh.empty()) {
+        if (!in.fresh.empty()) {
           r.eps_m_prime = AggregateOverOutputs(m_fresh, per_dim).mean;
           r.eps_m_prime_std_error = AggregateOverOutputs(m_fresh, per_dim).std_error;
         }
@@ -47,22 +62,47 @@ std::vector<StudyRow> MeasureStudy(const std::vector<double>& resolutions, const
         rows.push_back(std::move(r));
       }
     }
+    if (s > estimators::UniformPreTanhLaw::kMaxResolution) continue;
+    StudyRow r;
+    r.resolution = s;
+    r.units = StudyRow::Units::kPreTanh;
+    if (!in.heads.empty()) {
+      estimators::PolicyShiftSettings setting = in.policy_shift;
+      setting.resolution = s;
+      r.policy_shift = PolicyShiftOf(in.heads, setting, rng);
+    }
+    rows.push_back(std::move(r));
   }
   return rows;
 }
 
+namespace {
+
+const char* UnitsName(StudyRow::Units u) {
+  switch (u) {
+    case StudyRow::Units::kTarget: return "target";
+    case StudyRow::Units::kPerStd: return "std";
+    case StudyRow::Units::kPreTanh: return "pre-tanh";
+  }
+  return "?";
+}
+
+}  // namespace
+
 std::string StudyLog::Header() {
   return "samples,epoch,resolution,units,aggregation,eps_m,eps_m_std_error,eps_m_prime,eps_m_prime_std_error,"
-         "eps_m_prime_by_depth";
+         "eps_m_prime_by_depth,eps_pi,eps_pi_std_error,eps_pi_tv_mean,eps_pi_tv_mean_std_error";
 }
 
 std::string StudyLog::Format(long samples, int epoch, const StudyRow& r) {
   using common::FormatNumber;
   std::string s = std::to_string(samples) + "," + std::to_string(epoch) + "," + FormatNumber(r.resolution) + "," +
-                  (r.per_std ? "std" : "target") + "," + (r.per_dim ? "per-dim" : "joint") + "," +
+                  UnitsName(r.units) + "," + (r.per_dim ? "per-dim" : "joint") + "," +
                   FormatNumber(r.eps_m) + "," + FormatNumber(r.eps_m_std_error) + "," + FormatNumber(r.eps_m_prime) +
                   "," + FormatNumber(r.eps_m_prime_std_error) + ",";
-  return s + common::FormatNumberList(r.eps_m_prime_by_depth, ';');
+  const PolicyShiftValues& p = r.policy_shift;
+  return s + common::FormatNumberList(r.eps_m_prime_by_depth, ';') + "," +
+         common::FormatNumberList({p.eps_pi, p.eps_pi_std_error, p.tv_mean, p.tv_mean_std_error}, ',');
 }
 
 void StudyLog::Append(long samples, int epoch, const std::vector<StudyRow>& rows) {

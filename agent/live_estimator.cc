@@ -67,6 +67,7 @@ EstimateSettings EstimateSettingsOf(const TrainerSettings& s) {
   EstimateSettings es;
   es.pi_d = s.eps_pi_reference == "bc" ? EstimateSettings::PiD::kBehaviourCloning
                                        : EstimateSettings::PiD::kCollectors;
+  es.policy_shift.resolution = s.eps_pi_resolution;
   es.Validate();
   return es;
 }
@@ -111,7 +112,8 @@ void LiveEstimator::RecordActing(Sac& policy, const HistoryWindows& window, cons
 
 // The estimates, drawing only from rng_, the estimators' own stream, so that
 // measuring never changes the training run (resumes stay identical):
-//   eps_pi TV (Definition 2) between pi_phi and pi_D on policy_histories sampled D_env steps,
+//   eps_pi TV (Definition 2; at eps_pi_resolution, 0 by default) between pi_phi and pi_D on
+//          policy_histories sampled D_env steps,
 //          quantile over histories (the max of Definition 2); KL(pi_D || pi_phi) mean logged too.
 //          pi_D is, per step, the policy that collected it (kCollectors: uniform, or pi_phi's
 //          Gaussian as it acted there), or one behaviour-cloned Gaussian (kBehaviourCloning:
@@ -123,8 +125,8 @@ void LiveEstimator::RecordActing(Sac& policy, const HistoryWindows& window, cons
 //   eps_r  mean |r - r_theta| on the eps_m rows; r_max from all D_env rewards;
 //   E_j    ProbeErrorByDepth from the fresh rows (the eps_m' data), j = 1..depth k_max;
 //   slope  SlopeWindow over the epochs' (eps_pi, eps_m') points;
-//   study  eps_m, eps_m' and E_j again at each eps_study resolution (agent/estimate_study.h),
-//          on the same rows and rollouts, from a generator of its own.
+//   study  eps_m, eps_m', E_j and eps_pi again at each eps_study resolution
+//          (agent/estimate_study.h), on the same rows, rollouts and heads, from a generator of its own.
 //
 // Why the collectors' TV may stand in for pi_D's: D_env's action law at a history h is the
 // mixture pi_D(.|h) = sum_i w_i(h) pi_i(.|h) of the collecting policies, w_i(h) the chance that
@@ -160,6 +162,7 @@ const Estimates& LiveEstimator::Measure(const EstimateInputs& in) {
       if (st.applied) pi_d_fitted_ = true;
     }
   }
+  PolicyHeads heads;  // Kept for the study.
   if (by_collectors ? n_env > 0 : pi_d_fitted_) {
     const int h = es.policy_histories;
     batch_.Resize(layout_, h);
@@ -182,18 +185,15 @@ const Estimates& LiveEstimator::Measure(const EstimateInputs& in) {
     }
     in.policy.GaussianParams(batch_.window, batch_.obs, &mean_pi, &log_std_pi);
     if (mean_pi.allFinite() && log_std_pi.allFinite() && mean_d.allFinite() && log_std_d.allFinite()) {
-      const estimators::PolicyShiftEstimate p = estimators::EstimatePolicyShiftToCollectors(
-          mean_pi.cast<double>(), log_std_pi.cast<double>(), mean_d.cast<double>(), log_std_d.cast<double>(),
-          uniform, es.policy_shift, rng_);
-      e.eps_pi = p.tv.quantile;
-      // The order-statistic interval ignores the per-history Monte Carlo noise, which near TV 0
-      // or 1 its sample error understates by up to ~1/mc_samples (estimators/gaussian.h): floored there.
-      e.eps_pi_std_error = std::max((p.tv.quantile_upper - p.tv.quantile_lower) / (2.0 * estimators::kZ95),
-                                    1.0 / es.policy_shift.mc_samples);
-      e.eps_pi_tv_mean = p.tv.mean;
-      e.eps_pi_tv_mean_std_error = p.tv.std_error;
-      e.eps_pi_kl = p.kl.mean;
-      e.eps_pi_kl_std_error = p.kl.std_error;
+      heads = {mean_pi.cast<double>(), log_std_pi.cast<double>(), mean_d.cast<double>(), log_std_d.cast<double>(),
+               uniform};
+      const PolicyShiftValues p = PolicyShiftOf(heads, es.policy_shift, rng_);
+      e.eps_pi = p.eps_pi;
+      e.eps_pi_std_error = p.eps_pi_std_error;
+      e.eps_pi_tv_mean = p.tv_mean;
+      e.eps_pi_tv_mean_std_error = p.tv_mean_std_error;
+      e.eps_pi_kl = p.kl;
+      e.eps_pi_kl_std_error = p.kl_std_error;
     } else {
       if (in.event) in.event("pi_phi or pi_D gave non-finite Gaussians; eps_pi not measured");
     }
@@ -209,7 +209,9 @@ const Estimates& LiveEstimator::Measure(const EstimateInputs& in) {
     const bool per_dim = settings_.eps_aggregation == "per-dim";
     const long fresh = std::min<long>({in.since_fit, n_env, static_cast<long>(es.model_rows)});
     const long fresh_all = std::min<long>(in.since_fit, n_env);
-    ElitePredictions fresh_pred, holdout_pred;
+    StudyInputs study;  // The rows, predictions, rollouts and heads measured here, for the study.
+    ElitePredictions& fresh_pred = study.fresh;
+    ElitePredictions& holdout_pred = study.holdout;
     if (fresh >= es.min_fresh_rows) {
       batch_.Resize(layout_, static_cast<int>(fresh));
       for (long i = 0; i < fresh; ++i) d_env.FillTransition(d_env.StepAt(n_env - fresh + i), batch_, static_cast<int>(i));
@@ -233,14 +235,17 @@ const Estimates& LiveEstimator::Measure(const EstimateInputs& in) {
     }
     DepthProbeSettings probe = es.depth;
     probe.k_max = std::max(probe.k_max, in.depth_k_max);
-    const DepthRollouts rollouts = RollOutDepthProbe(d_env, n_env - fresh_all, model, probe, rng_);
-    for (const estimators::ModelErrorEstimate& d : ErrorByDepth(rollouts, error, rng_))
+    study.depth = RollOutDepthProbe(d_env, n_env - fresh_all, model, probe, rng_);
+    for (const estimators::ModelErrorEstimate& d : ErrorByDepth(study.depth, error, rng_))
       e.eps_m_prime_by_depth.push_back(AggregateOverOutputs(d, per_dim).mean);
     if (!study_resolutions_.empty()) {
       // A generator per measurement (D_env's size names it), so the study needs no checkpointed state.
       std::mt19937_64 study_rng(common::DeriveSeed(study_seed_, static_cast<std::uint64_t>(n_env)));
-      study_ = MeasureStudy(study_resolutions_, output_std, fresh_pred, holdout_pred, rollouts, es.model_error,
-                            study_rng);
+      study.output_std = output_std;
+      study.heads = std::move(heads);
+      study.model_error = es.model_error;
+      study.policy_shift = es.policy_shift;
+      study_ = MeasureStudy(study_resolutions_, study, study_rng);
     }
   }
 

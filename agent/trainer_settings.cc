@@ -10,6 +10,7 @@
 #include "common/ini.h"
 #include "common/number_format.h"
 #include "common/text.h"
+#include "estimators/uniform_policy.h"
 
 namespace m3po::agent {
 namespace {
@@ -220,6 +221,7 @@ void TrainerSettings::Validate() const {
   if (!EpsStudyResolutions(*this).empty() && !a.model) {
     Range("eps_study", "empty for an algo without a model (" + algo + ": no model errors to study)", eps_study);
   }
+  Within("eps_pi_resolution", eps_pi_resolution, 0.0, estimators::UniformPreTanhLaw::kMaxResolution);
   if (eps_pi_reference != "collectors" && eps_pi_reference != "bc") {
     Range("eps_pi_reference", "collectors or bc", eps_pi_reference);
   }

@@ -106,6 +106,8 @@ struct TrainerSettings {
   std::string eps_study;                // Resolutions re-measured beside the run's own, e.g. 0.03,0.1,0.3,1: each in
                                         // target units and per output std, both aggregations, into
                                         // DIR/estimates-study.csv (docs/estimators.md); empty: no study.
+  double eps_pi_resolution = 0.0;       // s of eps_pi's TV, pre-tanh action units: both policies' actions jittered by
+                                        // N(0, s^2) before tanh (estimators/policy_shift.h); 0: unsmoothed (Definition 2).
   std::string eps_pi_reference = "collectors";  // pi_D for eps_pi: the policies that collected each D_env step
                                         // (exact), or bc: one behaviour-cloned Gaussian on all of D_env (Figure 12).
 
@@ -177,6 +179,9 @@ void VisitSettings(TrainerSettings& s, Visitor&& v) {
   v("eps-study", s.eps_study,
     "resolutions re-measured each epoch into DIR/estimates-study.csv, e.g. 0.03,0.1,0.3,1 (units and per std, "
     "joint and per-dim; training unchanged); empty: none");
+  v("eps-pi-resolution", s.eps_pi_resolution,
+    "resolution s of eps_pi's TV in pre-tanh action units (both policies jittered by N(0, s^2) before tanh), "
+    "in [0, 10]; 0: unsmoothed (Definition 2)");
   v("eps-pi-reference", s.eps_pi_reference,
     "pi_D of eps_pi: collectors (the policy that collected each D_env step) | bc (behaviour cloning, Figure 12)");
   v("l2a-hidden", s.l2a.model.hidden, "l2a: hidden widths of the MAML dynamics model, e.g. 128,128");

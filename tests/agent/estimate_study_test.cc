@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "estimators/gaussian.h"
+
 namespace m3po::agent {
 namespace {
 
@@ -20,20 +22,35 @@ ElitePredictions Shifted(double d, int rows) {
 // TV(N(y, s^2), N(y + d, s^2)) = erf(|d| / (2 sqrt(2) s)), by hand.
 double SmoothedTv(double d, double s) { return std::erf(std::abs(d) / (2.0 * std::sqrt(2.0) * s)); }
 
+StudyInputs ModelRows(const Eigen::VectorXd& output_std, ElitePredictions fresh, ElitePredictions holdout) {
+  StudyInputs in;
+  in.output_std = output_std;
+  in.fresh = std::move(fresh);
+  in.holdout = std::move(holdout);
+  return in;
+}
+
 TEST(EstimateStudyTest, MatchesTheClosedFormAtEveryResolutionInBothUnits) {
   const ElitePredictions fresh = Shifted(0.2, 50), holdout = Shifted(0.05, 40);
   const Eigen::VectorXd output_std = Eigen::VectorXd::Constant(1, 2.0);
   std::mt19937_64 rng(3);
-  const std::vector<StudyRow> rows =
-      MeasureStudy({0.1, 1.0}, output_std, fresh, holdout, DepthRollouts{}, estimators::ModelErrorSettings{}, rng);
-  ASSERT_EQ(rows.size(), 8u);  // 2 resolutions x 2 units x 2 aggregations.
+  const std::vector<StudyRow> rows = MeasureStudy({0.1, 1.0}, ModelRows(output_std, fresh, holdout), rng);
+  ASSERT_EQ(rows.size(), 10u);  // 2 resolutions x (2 units x 2 aggregations, eps_pi).
   for (size_t i = 0; i < rows.size(); ++i) {
     const StudyRow& r = rows[i];
-    EXPECT_EQ(r.resolution, i < 4 ? 0.1 : 1.0);
-    EXPECT_EQ(r.per_std, (i / 2) % 2 == 1);
-    EXPECT_EQ(r.per_dim, i % 2 == 1);
+    EXPECT_EQ(r.resolution, i < 5 ? 0.1 : 1.0);
+    if (i % 5 == 4) {
+      // No policy heads: eps_pi's row, nan.
+      EXPECT_EQ(r.units, StudyRow::Units::kPreTanh);
+      EXPECT_TRUE(std::isnan(r.eps_m) && std::isnan(r.policy_shift.eps_pi));
+      continue;
+    }
+    const bool per_std = r.units == StudyRow::Units::kPerStd;
+    EXPECT_EQ(per_std, (i % 5) / 2 == 1);
+    EXPECT_EQ(r.per_dim, i % 5 % 2 == 1);
+    EXPECT_TRUE(std::isnan(r.policy_shift.eps_pi));
     // Per std: s times the output's standard deviation 2.
-    const double s = r.resolution * (r.per_std ? 2.0 : 1.0);
+    const double s = r.resolution * (per_std ? 2.0 : 1.0);
     // One dimension: the closed-form bound is exact; the joint Monte Carlo TV within its noise.
     const double tol = r.per_dim ? 1e-9 : 4 * r.eps_m_prime_std_error + 1e-9;
     EXPECT_NEAR(r.eps_m_prime, SmoothedTv(0.2, s), tol) << i;
@@ -59,13 +76,12 @@ TEST(EstimateStudyTest, PerDimensionErrorsNeverRiseWithTheResolution) {
   const Eigen::VectorXd output_std = (Eigen::VectorXd(4) << 0.5, 1, 2, 4).finished();
   const std::vector<double> resolutions = {0.01, 0.03, 0.1, 0.3, 1, 3, 10};
   std::mt19937_64 rng(4);
-  const std::vector<StudyRow> rows =
-      MeasureStudy(resolutions, output_std, p, p, DepthRollouts{}, estimators::ModelErrorSettings{}, rng);
-  ASSERT_EQ(rows.size(), 4 * resolutions.size());
+  const std::vector<StudyRow> rows = MeasureStudy(resolutions, ModelRows(output_std, p, p), rng);
+  ASSERT_EQ(rows.size(), 5 * resolutions.size());
   for (int units = 0; units < 2; ++units) {
     const StudyRow* last = nullptr;
     for (size_t i = 0; i < resolutions.size(); ++i) {
-      const StudyRow& r = rows[4 * i + 2 * units + 1];
+      const StudyRow& r = rows[5 * i + 2 * units + 1];
       ASSERT_TRUE(r.per_dim);
       if (last) {
         EXPECT_LE(r.eps_m_prime, last->eps_m_prime + 1e-12) << "s = " << r.resolution;
@@ -73,18 +89,18 @@ TEST(EstimateStudyTest, PerDimensionErrorsNeverRiseWithTheResolution) {
       last = &r;
     }
     EXPECT_GT(rows[2 * units + 1].eps_m_prime, 0.95);                        // s = 0.01: distinguishable.
-    EXPECT_LT(rows[4 * (resolutions.size() - 1) + 2 * units + 1].eps_m_prime, 0.2);  // s = 10: hardly.
+    EXPECT_LT(rows[5 * (resolutions.size() - 1) + 2 * units + 1].eps_m_prime, 0.2);  // s = 10: hardly.
   }
 }
 
 TEST(EstimateStudyTest, WithoutDataTheRowsAreNanAndTheLogLineIsAsDocumented) {
   std::mt19937_64 rng(1);
-  const std::vector<StudyRow> rows = MeasureStudy({0.3}, Eigen::VectorXd::Ones(1), ElitePredictions{},
-                                                  ElitePredictions{}, DepthRollouts{}, {}, rng);
-  ASSERT_EQ(rows.size(), 4u);
+  const std::vector<StudyRow> rows = MeasureStudy({0.3}, ModelRows(Eigen::VectorXd::Ones(1), {}, {}), rng);
+  ASSERT_EQ(rows.size(), 5u);
   EXPECT_TRUE(std::isnan(rows[0].eps_m));
   EXPECT_TRUE(std::isnan(rows[3].eps_m_prime));
-  EXPECT_EQ(StudyLog::Format(2000, 1, rows[3]), "2000,1,0.3,std,per-dim,nan,nan,nan,nan,");
+  EXPECT_EQ(StudyLog::Format(2000, 1, rows[3]), "2000,1,0.3,std,per-dim,nan,nan,nan,nan,,nan,nan,nan,nan");
+  EXPECT_EQ(StudyLog::Format(2000, 1, rows[4]), "2000,1,0.3,pre-tanh,joint,nan,nan,nan,nan,,nan,nan,nan,nan");
   StudyRow r;
   r.resolution = 0.1;
   r.eps_m = 0.25;
@@ -92,10 +108,46 @@ TEST(EstimateStudyTest, WithoutDataTheRowsAreNanAndTheLogLineIsAsDocumented) {
   r.eps_m_prime = 0.5;
   r.eps_m_prime_std_error = 0.02;
   r.eps_m_prime_by_depth = {0.5, 0.75};
-  EXPECT_EQ(StudyLog::Format(3000, 2, r), "3000,2,0.1,target,joint,0.25,0.01,0.5,0.02,0.5;0.75");
+  r.policy_shift.eps_pi = 0.875;
+  r.policy_shift.eps_pi_std_error = 0.125;
+  r.policy_shift.tv_mean = 0.5;
+  r.policy_shift.tv_mean_std_error = 0.0625;
+  EXPECT_EQ(StudyLog::Format(3000, 2, r), "3000,2,0.1,target,joint,0.25,0.01,0.5,0.02,0.5;0.75,0.875,0.125,0.5,0.0625");
   EXPECT_EQ(StudyLog::Header(),
             "samples,epoch,resolution,units,aggregation,eps_m,eps_m_std_error,eps_m_prime,eps_m_prime_std_error,"
-            "eps_m_prime_by_depth");
+            "eps_m_prime_by_depth,eps_pi,eps_pi_std_error,eps_pi_tv_mean,eps_pi_tv_mean_std_error");
+}
+
+// eps_pi's rows: both heads jittered by N(0, s^2) before tanh, so on one-dimensional Gaussian
+// heads TV(N(m1, v1 + s^2), N(m2, v2 + s^2)) in closed form, falling with s; none above 10.
+TEST(EstimateStudyTest, PolicyShiftRowsAreTheJitteredTvOfTheHeads) {
+  const int rows = 300;
+  StudyInputs in;
+  in.heads.mean_pi = Eigen::MatrixXd::Constant(rows, 1, 0.4);
+  in.heads.log_std_pi = Eigen::MatrixXd::Constant(rows, 1, -2.0);
+  in.heads.mean_d = Eigen::MatrixXd::Constant(rows, 1, -0.1);
+  in.heads.log_std_d = Eigen::MatrixXd::Constant(rows, 1, -1.0);
+  in.heads.uniform = Eigen::VectorXi::Zero(rows);
+  in.policy_shift.mc_samples = 1000;
+  std::mt19937_64 rng(8);
+  const std::vector<double> resolutions = {0.03, 0.3, 3, 30};
+  const std::vector<StudyRow> out = MeasureStudy(resolutions, in, rng);
+  ASSERT_EQ(out.size(), 4u * 5 - 1);  // No eps_pi row at s = 30.
+  double last = 1;
+  for (size_t i = 0; i < 3; ++i) {
+    const StudyRow& r = out[5 * i + 4];
+    ASSERT_EQ(r.units, StudyRow::Units::kPreTanh);
+    const double s = resolutions[i];
+    const double want = estimators::TvGaussian1d(0.4, std::sqrt(std::exp(-4.0) + s * s), -0.1,
+                                                 std::sqrt(std::exp(-2.0) + s * s));
+    EXPECT_NEAR(r.policy_shift.tv_mean, want, 4 * r.policy_shift.tv_mean_std_error + 1e-9) << s;
+    EXPECT_NEAR(r.policy_shift.eps_pi, want, 0.02) << s;  // Every history alike: the quantile is the value.
+    EXPECT_GE(r.policy_shift.eps_pi_std_error, 1.0 / 1000);
+    EXPECT_TRUE(std::isnan(r.eps_m));
+    EXPECT_LT(want, last);
+    last = want;
+  }
+  for (const StudyRow& r : out) EXPECT_FALSE(r.resolution == 30 && r.units == StudyRow::Units::kPreTanh);
 }
 
 }  // namespace

@@ -279,14 +279,16 @@ TEST(TrainerEstimatesTest, PerDimensionAggregationBoundsTheJointModelErrors) {
     EXPECT_GE(per_dim.eps_m_prime_by_depth[j], joint.eps_m_prime_by_depth[j] - 0.05) << "depth " << j + 1;
 }
 
-// The study re-measures on the run's own rows and rollouts: at the run's own setting its
-// per-dim row (closed form, no Monte Carlo draws) is the progress row's value exactly, and
+// The study re-measures on the run's own rows, rollouts and policy heads: at the run's own
+// setting its per-dim row (closed form, no Monte Carlo draws) is the progress row's value
+// exactly, its eps_pi row (Monte Carlo, its own draws) agrees within the standard errors, and
 // turning it on changes neither training nor the run's estimates.
 TEST(TrainerEstimatesTest, EstimatorStudyReproducesTheRunsOwnSettingAndChangesNothing) {
   const auto run = [](const std::string& study, const std::string& name) {
     TrainerSettings s = Short("m3po");
     s.eps_aggregation = "per-dim";
     s.eps_resolution = 0.1;
+    s.eps_pi_resolution = 0.1;
     s.eps_study = study;
     const std::string d = TempDir(name);
     Trainer(s, d).Run(nullptr);
@@ -299,10 +301,24 @@ TEST(TrainerEstimatesTest, EstimatorStudyReproducesTheRunsOwnSettingAndChangesNo
   off.erase("wall_time");
   EXPECT_EQ(on, off);
   auto study = Columns(with + "/estimates-study.csv");
-  ASSERT_EQ(study["samples"].size(), 2u * 3 * 4);  // 2 epochs x 3 resolutions x (2 units x 2 aggregations).
-  int matched = 0;
+  // 2 epochs x 3 resolutions x (2 units x 2 aggregations of the model errors, eps_pi).
+  ASSERT_EQ(study["samples"].size(), 2u * 3 * 5);
+  int matched = 0, matched_pi = 0;
   for (size_t i = 0; i < study["samples"].size(); ++i) {
-    const size_t row = i / 12;  // The epoch's progress row.
+    const size_t row = i / 15;  // The epoch's progress row.
+    if (study["units"][i] == "pre-tanh") {
+      EXPECT_EQ(study["eps_m"][i], "nan");
+      const double mean = std::stod(study["eps_pi_tv_mean"][i]), se = std::stod(study["eps_pi_tv_mean_std_error"][i]);
+      EXPECT_TRUE(mean >= 0 && mean <= 1) << i;
+      if (study["resolution"][i] == "0.1") {
+        const double run_mean = std::stod(on["eps_pi_tv_mean"][row]);
+        const double run_se = std::stod(on["eps_pi_tv_mean_std_error"][row]);
+        EXPECT_NEAR(mean, run_mean, 4 * std::hypot(se, run_se) + 1e-9) << "epoch row " << row;
+        ++matched_pi;
+      }
+      continue;
+    }
+    EXPECT_EQ(study["eps_pi"][i], "nan");
     EXPECT_EQ(study["samples"][i], on["samples"][row]);
     EXPECT_EQ(study["epoch"][i], on["epoch"][row]);
     if (study["resolution"][i] == "0.1" && study["units"][i] == "target" && study["aggregation"][i] == "per-dim") {
@@ -315,6 +331,7 @@ TEST(TrainerEstimatesTest, EstimatorStudyReproducesTheRunsOwnSettingAndChangesNo
     }
   }
   EXPECT_EQ(matched, 2);
+  EXPECT_EQ(matched_pi, 2);
 }
 
 TEST(TrainerEstimatesTest, PearlLeavesTheEstimatesNan) {

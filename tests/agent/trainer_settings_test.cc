@@ -51,6 +51,12 @@ TEST(TrainerSettingsTest, ValidateNamesTheParameter) {
   EXPECT_EQ(s.eps_pi_reference, "collectors");
   s.eps_pi_reference = "gaussian";
   EXPECT_NE(ErrorOf([&] { s.Validate(); }).find("eps_pi_reference"), std::string::npos);
+  for (double bad : {-0.1, 10.5}) {
+    s = TrainerSettings();
+    EXPECT_EQ(s.eps_pi_resolution, 0.0);  // Definition 2 as printed unless asked.
+    s.eps_pi_resolution = bad;
+    EXPECT_NE(ErrorOf([&] { s.Validate(); }).find("eps_pi_resolution"), std::string::npos) << bad;
+  }
 }
 
 TEST(TrainerSettingsTest, SplitOracleModelsNeedOneStepBranches) {
