@@ -1,4 +1,4 @@
-// m3po plot contour|bound|compare|curves: figures from the bounds module and
+// m3po plot contour|bound|compare|curves|study: figures from the bounds module and
 // from training logs (docs/plots.md). Parsing and printing only; plots/ draws.
 #include <algorithm>
 #include <cmath>
@@ -20,6 +20,7 @@
 #include "plots/progress_log.h"
 #include "plots/render.h"
 #include "plots/scale.h"
+#include "plots/study.h"
 #include "common/number_format.h"
 #include "common/text.h"
 
@@ -30,7 +31,7 @@ namespace b = m3po::bounds;
 namespace p = m3po::plots;
 
 const char* kUsage =
-    "m3po plot contour|bound|compare|curves [options]     m3po plot <what> --help for its options";
+    "m3po plot contour|bound|compare|curves|study [options]     m3po plot <what> --help for its options";
 
 std::string Num(double x) { return common::FormatNumber(x); }
 
@@ -331,6 +332,45 @@ int RunCurves(const Args& args) {
   return 0;
 }
 
+int RunStudy(const Args& args) {
+  po::options_description desc("m3po plot study");
+  desc.add_options()
+      ("runs", po::value<std::vector<std::string>>()->multitoken()->required(),
+       "run folders (each holds estimates-study.csv, docs/logs.md) or .csv files; runs are pooled (seeds)")
+      ("metric", po::value<std::string>()->default_value("eps_m"), "eps_m | eps_m_prime | eps_pi")
+      ("units", po::value<std::string>(), "target | std (model errors; default std) | pre-tanh (eps_pi, its only units)")
+      ("aggregation", po::value<std::string>()->default_value("joint"), "joint | per-dim (model errors only)");
+  desc.add(OutputOptions(900, 500));
+  po::variables_map vm;
+  if (!ParseOrHelp(args, desc, "m3po plot study --runs DIR... [--metric eps_m] [--units std] --out FILE.png|FILE.svg",
+                   vm, std::cout)) {
+    return 0;
+  }
+  p::StudySelection sel;
+  sel.metric = p::ParseStudyMetric(vm["metric"].as<std::string>());
+  sel.units = vm.count("units") ? vm["units"].as<std::string>()
+                                : (sel.metric == p::StudyMetric::kEpsPi ? "pre-tanh" : "std");
+  sel.aggregation = vm["aggregation"].as<std::string>();
+  sel.Validate();
+  const p::RenderSettings render = ReadRender(vm);
+  std::vector<std::pair<std::string, std::vector<p::StudyPoint>>> runs;
+  for (const std::string& run : vm["runs"].as<std::vector<std::string>>()) {
+    const std::string path = p::RunFilePath(run, "estimates-study.csv");
+    runs.emplace_back(path, p::ReadStudyLog(path, sel));
+  }
+  const p::StudyData data = p::ComputeStudy(runs, sel);
+  std::cout << "plot study: " << p::ToString(sel.metric) << ", units " << sel.units << ", " << sel.aggregation << ", "
+            << runs.size() << " run" << (runs.size() == 1 ? "" : "s") << "\n"
+            << "  resolution  runs  epochs    mean  median_se  mean_move  move/se  inside(0.05,0.95)\n";
+  for (const p::StudySummary& m : data.summaries) {
+    std::printf("  %10s  %4d  %6d  %6.4f  %9.2e  %9.2e  %7.2f  %5.0f%%\n", Num(m.resolution).c_str(), m.runs,
+                m.epochs, m.mean, m.median_std_error, m.mean_move, m.mean_move / m.median_std_error,
+                100.0 * m.share_inside);
+  }
+  PrintWritten(p::Render(p::StudyFigure(data), vm["out"].as<std::string>(), render));
+  return 0;
+}
+
 }  // namespace
 
 int RunPlot(const Args& args) {
@@ -339,7 +379,8 @@ int RunPlot(const Args& args) {
               << "  contour   C over k and eps_m (or eps_m') with the argmin-k curve (the paper's Figure 5)\n"
               << "  bound     C against eps_m with eps_pi = 1 - eps_m (the paper's Figure 9)\n"
               << "  compare   the published, series and tight forms of a theorem against k\n"
-              << "  curves    mean and std across seeds of a metric against samples, from progress.csv logs\n";
+              << "  curves    mean and std across seeds of a metric against samples, from progress.csv logs\n"
+              << "  study     an estimate at every resolution of the estimator study, from estimates-study.csv logs\n";
     if (args.empty()) return 2;
     return 0;
   }
@@ -348,7 +389,8 @@ int RunPlot(const Args& args) {
   if (args[0] == "bound") return RunBound(rest);
   if (args[0] == "compare") return RunCompare(rest);
   if (args[0] == "curves") return RunCurves(rest);
-  throw std::invalid_argument("unknown plot '" + args[0] + "'; expected contour, bound, compare or curves");
+  if (args[0] == "study") return RunStudy(rest);
+  throw std::invalid_argument("unknown plot '" + args[0] + "'; expected contour, bound, compare, curves or study");
 }
 
 }  // namespace m3po::apps

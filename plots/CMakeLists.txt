@@ -1,4 +1,4 @@
-# plots: figures from data (the bounds module and progress.csv logs), drawn by
+# plots: figures from data (the bounds module, progress.csv and estimates-study.csv logs), drawn by
 # gnuplot through gnuplot-iostream. Depends on bounds and common/ only.
 add_library(m3po_plots
   bound_plot.cc
@@ -9,6 +9,7 @@ add_library(m3po_plots
   progress_log.cc
   render.cc
   scale.cc
+  study.cc
 )
 target_include_directories(m3po_plots PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(m3po_plots PUBLIC m3po_common m3po_bounds PRIVATE Boost::iostreams Boost::filesystem)

@@ -77,12 +77,12 @@ std::vector<ProgressRow> ParseProgressLog(const std::string& text, const std::st
   return rows;
 }
 
-std::string ProgressPath(const std::string& run) {
+std::string RunFilePath(const std::string& run, const std::string& file) {
   const std::string suffix = ".csv";
   if (run.size() >= suffix.size() && run.compare(run.size() - suffix.size(), suffix.size(), suffix) == 0) {
     return run;
   }
-  return run + "/progress.csv";
+  return run + "/" + file;
 }
 
 }  // namespace m3po::plots

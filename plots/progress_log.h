@@ -36,7 +36,9 @@ std::vector<ProgressRow> ReadProgressLog(const std::string& path);
 // The same on text read from path (which messages name).
 std::vector<ProgressRow> ParseProgressLog(const std::string& text, const std::string& path);
 
-// A run folder holds progress.csv; a path ending in ".csv" is read as is.
-std::string ProgressPath(const std::string& run);
+// A run folder holds its logs (file, e.g. "progress.csv"); a path ending in
+// ".csv" is read as is.
+std::string RunFilePath(const std::string& run, const std::string& file);
+inline std::string ProgressPath(const std::string& run) { return RunFilePath(run, "progress.csv"); }
 
 }  // namespace m3po::plots

@@ -59,6 +59,20 @@ TEST(PlotCommandTest, BoundCompareAndCurvesDrawPngs) {
   EXPECT_TRUE(Contains(curves.out, "pearl/point-mass: no measured eps_m (all nan), not drawn")) << curves.out;
 }
 
+TEST(PlotCommandTest, StudyPrintsTheSummaryAndDrawsEachResolution) {
+  TempDir dir;
+  const CommandResult r = RunM3po("plot study --runs " + kLogs + "study_s0 --metric eps_pi --out " + dir.path() + "/pi.png");
+  ASSERT_EQ(0, r.exit_code) << r.err;
+  EXPECT_TRUE(Contains(r.out, "plot study: eps_pi, units pre-tanh, joint, 1 run")) << r.out;
+  // s = 0.1: values 1 and 0.75, one inside (0.05, 0.95); by hand in tests/plots/study_test.cc.
+  EXPECT_TRUE(Contains(r.out, "         0.1     1       2  0.8750")) << r.out;
+  EXPECT_TRUE(ReadPngHeader(dir.path() + "/pi.png").valid);
+  const CommandResult bad = RunM3po("plot study --runs " + kLogs + "study_s0 --metric eps_pi --units std --out " +
+                                    dir.path() + "/x.png");
+  EXPECT_NE(0, bad.exit_code);
+  EXPECT_TRUE(Contains(bad.err, "--units must be pre-tanh")) << bad.err;
+}
+
 // The same algo and seed from two sweeps: one curve each under its label, where
 // without labels they would be the same (algo, seed) twice.
 TEST(PlotCommandTest, LabelledRunsAreTheirOwnCurves) {
