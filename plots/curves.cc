@@ -47,6 +47,19 @@ double ValueOf(const ProgressRow& row, Metric metric) {
   return std::nan("");
 }
 
+CurvePoint PointOf(long samples, const std::vector<double>& v) {
+  CurvePoint p;
+  p.samples = samples;
+  p.n = static_cast<int>(v.size());
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  p.mean = sum / p.n;
+  double ss = 0.0;
+  for (double x : v) ss += (x - p.mean) * (x - p.mean);
+  p.std = p.n > 1 ? std::sqrt(ss / (p.n - 1)) : 0.0;
+  return p;
+}
+
 CurvesData ComputeCurves(const std::vector<std::pair<std::string, std::vector<ProgressRow>>>& runs,
                          Metric metric) {
   using Key = std::pair<std::string, std::string>;  // (algo, env)
@@ -78,16 +91,7 @@ CurvesData ComputeCurves(const std::vector<std::pair<std::string, std::vector<Pr
     g.seeds.assign(seeds[key].begin(), seeds[key].end());
     for (const auto& [samples, v] : by_samples) {
       if (v.empty()) continue;
-      CurvePoint p;
-      p.samples = samples;
-      p.n = static_cast<int>(v.size());
-      double sum = 0.0;
-      for (double x : v) sum += x;
-      p.mean = sum / p.n;
-      double ss = 0.0;
-      for (double x : v) ss += (x - p.mean) * (x - p.mean);
-      p.std = p.n > 1 ? std::sqrt(ss / (p.n - 1)) : 0.0;
-      g.points.push_back(p);
+      g.points.push_back(PointOf(samples, v));
     }
     if (g.points.empty()) {
       d.empty_groups.push_back(g.algo + "/" + g.env);

@@ -28,6 +28,9 @@ struct CurvePoint {
   double std = 0.0;   // Sample standard deviation (n - 1 in the denominator); 0 when n = 1.
 };
 
+// The point of measured values at one samples count (values non-empty).
+CurvePoint PointOf(long samples, const std::vector<double>& values);
+
 struct CurveGroup {
   std::string algo, env;
   std::vector<long> seeds;          // Every seed seen in the group, sorted.

@@ -105,16 +105,7 @@ StudyData ComputeStudy(const std::vector<std::pair<std::string, std::vector<Stud
   for (const auto& [s, by_samples] : at) {
     d.resolutions.push_back(s);
     std::vector<CurvePoint> curve;
-    for (const auto& [samples, v] : by_samples) {
-      CurvePoint c;
-      c.samples = samples;
-      c.n = static_cast<int>(v.size());
-      c.mean = Mean(v);
-      double ss = 0;
-      for (double x : v) ss += (x - c.mean) * (x - c.mean);
-      c.std = c.n > 1 ? std::sqrt(ss / (c.n - 1)) : 0.0;
-      curve.push_back(c);
-    }
+    for (const auto& [samples, v] : by_samples) curve.push_back(PointOf(samples, v));
     d.curves.push_back(std::move(curve));
     StudySummary m;
     m.resolution = s;
