@@ -37,10 +37,11 @@ e::ModelErrorSettings MakeModelSettings(double resolution, const py::object& res
   return s;
 }
 
-e::PolicyShiftSettings MakePolicySettings(double quantile, int mc_samples) {
+e::PolicyShiftSettings MakePolicySettings(double quantile, int mc_samples, double resolution) {
   e::PolicyShiftSettings s;
   s.quantile = quantile;
   s.mc_samples = mc_samples;
+  s.resolution = resolution;
   s.Validate();
   return s;
 }
@@ -97,7 +98,9 @@ Validated on construction; ValueError names the field.)";
 const char* kPolicySettingsDoc = R"(Settings of policy_shift (estimators::PolicyShiftSettings).
 
 quantile: over histories, in (0, 1); Definition 2 takes the max, a high quantile is its
-stable surrogate. mc_samples: Monte Carlo draws per history, >= 2. Validated on construction.)";
+stable surrogate. mc_samples: Monte Carlo draws per history, >= 2. resolution: s of the TV in
+pre-tanh action units, both policies jittered by N(0, s^2) before tanh, in [0, 10]; 0 is
+Definition 2 as printed. Validated on construction.)";
 
 const char* kPolicyShiftDoc = R"(eps_pi (Definition 2): the shift between the current policy and pi_D.
 
@@ -168,9 +171,10 @@ void BindEstimators(py::module_& m) {
   Record<e::PolicyShiftSettings>(m, "PolicyShiftSettings", kPolicySettingsDoc)
       .Field("quantile", &e::PolicyShiftSettings::quantile, "Quantile over histories.")
       .Field("mc_samples", &e::PolicyShiftSettings::mc_samples, "Monte Carlo draws per history.")
+      .Field("resolution", &e::PolicyShiftSettings::resolution, "Pre-tanh jitter std s of the TV (0: none).")
       .Done()
       .def(py::init(&MakePolicySettings), py::kw_only(), py::arg("quantile") = policy.quantile,
-           py::arg("mc_samples") = policy.mc_samples);
+           py::arg("mc_samples") = policy.mc_samples, py::arg("resolution") = policy.resolution);
   // The defaults are shown as the constructor calls that make them.
   const auto model_settings = py::arg_v("settings", model, "ModelErrorSettings()");
   const auto policy_settings = py::arg_v("settings", policy, "PolicyShiftSettings()");

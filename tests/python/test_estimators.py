@@ -79,7 +79,7 @@ def test_settings_default_to_the_cpp_defaults():
     assert repr(estimators.ModelErrorSettings()) == ("ModelErrorSettings(resolution=0.1, "
                                                      "resolution_per_dim=array([], dtype=float64), mc_samples=64, "
                                                      "quantile=0.95)")
-    assert repr(estimators.PolicyShiftSettings()) == "PolicyShiftSettings(quantile=0.95, mc_samples=128)"
+    assert repr(estimators.PolicyShiftSettings()) == "PolicyShiftSettings(quantile=0.95, mc_samples=128, resolution=0.0)"
 
 
 def test_an_ensemble_of_identical_members_is_one_gaussian():
@@ -120,6 +120,21 @@ def test_policy_shift_kl_is_the_closed_form_and_the_tv_is_bracketed():
     assert shift.tv_lower.mean <= shift.tv.mean + SE * shift.tv.std_error
     assert shift.tv.mean - SE * shift.tv.std_error <= shift.tv_upper.mean
     assert shift.tv.quantile_level == 0.95 and shift.tv.quantile <= shift.tv.max
+
+
+def test_policy_shift_at_a_resolution_is_the_tv_of_the_jittered_gaussians():
+    # One dimension: TV(N(m1, v1 + s^2), N(m2, v2 + s^2)) with equal jittered variances is
+    # 2 Phi(|m1 - m2| / (2 sigma)) - 1 = erf(|m1 - m2| / (2 sqrt(2) sigma)).
+    s, rows = 0.5, 400
+    mean_pi, mean_d = np.full((rows, 1), 0.6), np.zeros((rows, 1))
+    log_std = np.full((rows, 1), np.log(0.2))
+    settings = estimators.PolicyShiftSettings(mc_samples=1000, resolution=s)
+    shift = estimators.policy_shift(mean_pi, log_std, mean_d, log_std, settings=settings, seed=3)
+    sigma = np.sqrt(0.2 ** 2 + s ** 2)
+    want = math.erf(0.6 / (2 * math.sqrt(2) * sigma))
+    assert shift.tv.mean == pytest.approx(want, abs=SE * shift.tv.std_error + 1e-9)
+    raw = estimators.policy_shift(mean_pi, log_std, mean_d, log_std, seed=3)
+    assert shift.tv.mean < raw.tv.mean  # Data processing.
 
 
 def test_no_shift_is_zero():
@@ -164,6 +179,7 @@ BAD = [
     (estimators.ModelErrorSettings, dict(mc_samples=1), "mc_samples must be an integer >= 2"),
     (estimators.ModelErrorSettings, dict(quantile=1.0), "quantile must be in (0, 1)"),
     (estimators.PolicyShiftSettings, dict(mc_samples=0), "mc_samples must be an integer >= 2"),
+    (estimators.PolicyShiftSettings, dict(resolution=11.0), "resolution must be in [0, 10]"),
     (estimators.model_error, dict(ROWS, settings=estimators.ModelErrorSettings(resolution_per_dim=[0.1])),
      "resolution_per_dim must be empty or have one"),
     (estimators.ensemble_model_error, dict(member_mean=np.zeros((2, 4, 2)), member_log_std=np.zeros((3, 4, 2)),
