@@ -83,6 +83,38 @@ TEST(BranchStoreTest, WindowIsRealPrefixFollowedByFictitiousSteps) {
   EXPECT_EQ(w.mask, real.mask);
 }
 
+// A policy batch mixes D_env rows with D_model rows (Algorithm 2, line 11; the real-data ratio):
+// a branch that repeats D_env's own steps (an exact model, D_env's actions) must give D_env's
+// transition rows exactly, window, o, a, r, o' and done, at every depth.
+TEST(BranchStoreTest, ABranchRepeatingDEnvsStepsGivesDEnvsRows) {
+  const EpisodeStore env = RealEpisodes(4, 10);
+  BranchStore b(env, 100);
+  const int t0 = 5, len = 3;
+  Eigen::MatrixXf a(len, 1), o(len, 1);
+  Eigen::VectorXf r(len);
+  for (int j = 0; j < len; ++j) {
+    a(j, 0) = 100.0f + (t0 + j);
+    r(j) = static_cast<float>(t0 + j);
+    o(j, 0) = t0 + j + 1.0f;
+  }
+  b.AddBranch({0, t0}, a, r, o, std::vector<std::uint8_t>(len, 0));
+  TransitionBatch from_env, from_model;
+  from_env.Resize(env.layout(), len);
+  from_model.Resize(env.layout(), len);
+  for (int j = 0; j < len; ++j) {
+    env.FillTransition({0, t0 + j}, from_env, j);
+    b.FillTransition(b.Oldest() + j, from_model, j);
+  }
+  EXPECT_EQ(from_model.window.steps, from_env.window.steps);
+  EXPECT_EQ(from_model.window.mask, from_env.window.mask);
+  EXPECT_EQ(from_model.window.length, from_env.window.length);
+  EXPECT_EQ(from_model.obs, from_env.obs);
+  EXPECT_EQ(from_model.action, from_env.action);
+  EXPECT_EQ(from_model.reward, from_env.reward);
+  EXPECT_EQ(from_model.next_obs, from_env.next_obs);
+  EXPECT_EQ(from_model.done, from_env.done);
+}
+
 TEST(BranchStoreTest, ShortPrefixIsPadded) {
   const EpisodeStore env = RealEpisodes(5, 10);
   BranchStore b(env, 100);
