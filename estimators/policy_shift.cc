@@ -32,12 +32,7 @@ void PolicyShiftSettings::Validate() const {
     msg << "quantile must be in (0, 1), got " << quantile;
     throw std::invalid_argument(msg.str());
   }
-  if (!(resolution >= 0.0 && resolution <= UniformPreTanhLaw::kMaxResolution)) {
-    std::ostringstream msg;
-    msg << "resolution must be in [0, " << UniformPreTanhLaw::kMaxResolution << "] (pre-tanh units), got "
-        << resolution;
-    throw std::invalid_argument(msg.str());
-  }
+  UniformPreTanhLaw::CheckResolution(resolution);
   if (mc_samples < 2) {
     throw std::invalid_argument("mc_samples must be an integer >= 2, got " +
                                 std::to_string(mc_samples));
@@ -64,8 +59,8 @@ PolicyShiftEstimate EstimatePolicyShiftToCollectors(const MatrixRef& mean_pi, co
   for (Eigen::Index i = 0; i < mean_pi.rows(); ++i) (uniform(i) != 0 ? unif : gauss).push_back(i);
   const Eigen::Index n = mean_pi.rows();
   Eigen::VectorXd kl(n), lower(n), upper(n), tv(n), se(n);
+  const double s = settings.resolution;
   if (!gauss.empty()) {
-    const double s = settings.resolution;
     const Eigen::MatrixXd mp = Rows(mean_pi, gauss), lp = Jittered(Rows(log_std_pi, gauss), s);
     const Eigen::MatrixXd mc = Rows(mean_c, gauss), lc = Jittered(Rows(log_std_c, gauss), s);
     const Eigen::Index g = mp.rows();
@@ -80,8 +75,8 @@ PolicyShiftEstimate EstimatePolicyShiftToCollectors(const MatrixRef& mean_pi, co
     }
   }
   if (!unif.empty()) {
-    const UniformPreTanhLaw law(settings.resolution);
-    const Eigen::MatrixXd mp = Rows(mean_pi, unif), lp = Jittered(Rows(log_std_pi, unif), settings.resolution);
+    const UniformPreTanhLaw law(s);
+    const Eigen::MatrixXd mp = Rows(mean_pi, unif), lp = Jittered(Rows(log_std_pi, unif), s);
     const Eigen::Index u = mp.rows();
     Eigen::VectorXd a(u), d(u), e(u);
     KlUniformRows(mp, lp, a, law);

@@ -13,12 +13,16 @@ double LogUniformPreTanhDensity(double u) {
   return std::log(2.0) - 2.0 * a - 2.0 * std::log1p(std::exp(-2.0 * a));
 }
 
-UniformPreTanhLaw::UniformPreTanhLaw(double resolution) : s_(resolution), entropy_(2.0 - std::log(2.0)) {
+void UniformPreTanhLaw::CheckResolution(double resolution) {
   if (!(resolution >= 0.0 && resolution <= kMaxResolution)) {
     std::ostringstream msg;
-    msg << "resolution (the pre-tanh jitter's std) must be in [0, " << kMaxResolution << "], got " << resolution;
+    msg << "resolution must be in [0, " << kMaxResolution << "] (pre-tanh units), got " << resolution;
     throw std::invalid_argument(msg.str());
   }
+}
+
+UniformPreTanhLaw::UniformPreTanhLaw(double resolution) : s_(resolution), entropy_(2.0 - std::log(2.0)) {
+  CheckResolution(resolution);
   if (s_ == 0.0) return;
   // f_s is even: tabulate u >= 0 out to 20 + 8 s, where f_s < e^-40 (the logistic's
   // tails e^-2|u| shifted by the jitter), with a step the curvature bound allows.

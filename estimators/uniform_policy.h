@@ -31,8 +31,13 @@ class UniformPreTanhLaw {
  public:
   static constexpr double kMaxResolution = 10.0;  // Pre-tanh units: tanh(10) = 1 - 4e-9.
 
-  // Throws std::invalid_argument unless 0 <= resolution <= kMaxResolution.
+  // Throws std::invalid_argument unless 0 <= resolution <= kMaxResolution
+  // (CheckResolution).
   explicit UniformPreTanhLaw(double resolution = 0.0);
+  // The one range check of a pre-tanh resolution, for the law and for the
+  // settings that will build one (PolicyShiftSettings::Validate): throws
+  // std::invalid_argument naming "resolution" and the range.
+  static void CheckResolution(double resolution);
 
   double resolution() const { return s_; }
   double LogDensity(double u) const;
