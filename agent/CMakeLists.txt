@@ -22,6 +22,7 @@ add_library(m3po_agent
   model_factory.cc
   policy_evaluation.cc
   progress_log.cc
+  run_directory.cc
   trainer.cc
   trainer_checkpoint.cc
   trainer_settings.cc

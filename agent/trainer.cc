@@ -12,6 +12,7 @@
 #include "agent/algorithm.h"
 #include "agent/memory_plan.h"
 #include "agent/model_factory.h"
+#include "agent/run_directory.h"
 #include "agent/trainer_wiring.h"
 #include "agent/model/dynamics_model.h"
 #include "common/file_io.h"
@@ -39,36 +40,7 @@ std::string Duration(double seconds) {
   return buf;
 }
 
-// The files a run directory may hold: the trainer's own, the temporary names
-// they are renamed from, and those the sweep runners add beside them
-// (apps/sweep/run_status.h). A run killed before its first checkpoint starts
-// again over these; anything else means the folder is not a run's.
-bool IsRunFile(const std::string& name) {
-  for (const std::string f : {"config.ini", "progress.csv", "estimates-study.csv", "events.log", "checkpoint.bin",
-                              "train.log", "sweep-done", "sweep-failed"}) {
-    if (name == f || name.rfind(f + ".tmp.", 0) == 0) return true;
-  }
-  return false;
-}
-
 }  // namespace
-
-void CheckFreshRunDirectory(const std::string& dir) {
-  namespace fs = std::filesystem;
-  if (!fs::exists(dir)) return;
-  if (!fs::is_directory(dir)) throw std::invalid_argument("--out " + dir + " is not a directory");
-  if (fs::exists(dir + "/checkpoint.bin")) {
-    throw std::invalid_argument("--out " + dir + " already holds a run (checkpoint.bin); use --resume " + dir +
-                                " or another directory");
-  }
-  for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
-    const std::string name = e.path().filename().string();
-    if (!IsRunFile(name)) {
-      throw std::invalid_argument("--out " + dir + " holds '" + name +
-                                  "', which no run writes: give a new or empty directory (nothing was written)");
-    }
-  }
-}
 
 bool IsEpsMHoldout(long step, double share) {
   // Consecutive indices map to independent-looking uniforms.

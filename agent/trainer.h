@@ -55,12 +55,6 @@ struct EpochTimes {
 // no generator, never changes as D_env grows, and survives resumes.
 bool IsEpsMHoldout(long step, double share);
 
-// Refuses (std::invalid_argument naming dir) a run directory for a new run
-// that is not a directory, already holds a checkpoint (resume it instead) or
-// holds any file a run does not write; a missing or empty one is fine, and so
-// is one a run left before its first checkpoint.
-void CheckFreshRunDirectory(const std::string& dir);
-
 // Extension points for instrumentation and fault-injection tests; none by
 // default. Not saved in checkpoints: set them again after Resume.
 struct TrainerHooks {
