@@ -12,6 +12,7 @@
 #include "bounds/statement.h"
 #include "bounds/theorems.h"
 #include "bounds/trivial_bound.h"
+#include "common/number_format.h"
 #include "common/text.h"
 
 namespace m3po::apps {
@@ -122,11 +123,8 @@ double Trivial(const Inputs& in) {
   return in.statement.depth_aware ? b::TrivialBound(in.depth) : b::TrivialBound(in.statement.theorem, in.theorem);
 }
 
-std::string Num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
-}
+// Every digit a bound has: the table shows what --json prints.
+std::string Num(double x) { return common::FormatNumber(x); }
 
 std::string ProfileText(const std::vector<double>& profile, const char* sep) {
   std::string s;

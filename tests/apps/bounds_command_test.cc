@@ -17,6 +17,13 @@ double NumberAfter(const std::string& json, const std::string& key) {
   return std::stod(json.substr(at + key.size() + 4));
 }
 
+// The number on the table row of `form` ("  series   46.41...").
+double TableValue(const std::string& table, const std::string& form) {
+  const size_t at = table.find("\n  " + form + " ");
+  if (at == std::string::npos) return -1e300;
+  return std::stod(table.substr(at + form.size() + 3));
+}
+
 TEST(BoundsCommandTest, JsonHasTheContractKeys) {
   const CommandResult r =
       RunM3po("bounds --theorem 3 --gamma 0.9 --k 3 --eps-pi 0.2 --eps-m-prime 0.05 --form published --json");
@@ -53,9 +60,13 @@ TEST(BoundsCommandTest, TableShowsAllForms) {
   const CommandResult r = RunM3po("bounds --theorem 2 --gamma 0.9 --k 3 --eps-pi 0.2 --eps-m 0.1");
   ASSERT_EQ(0, r.exit_code) << r.err;
   EXPECT_TRUE(Contains(r.out, "published")) << r.out;
-  EXPECT_TRUE(Contains(r.out, "82.417")) << r.out;
-  EXPECT_TRUE(Contains(r.out, "46.417")) << r.out;
+  EXPECT_NEAR(82.417, TableValue(r.out, "published"), 1e-9) << r.out;
+  EXPECT_NEAR(46.417, TableValue(r.out, "series"), 1e-9) << r.out;
   EXPECT_TRUE(Contains(r.out, "tight")) << r.out;
+  // Every digit, as --json prints it: the table's text reads back as the JSON's double.
+  const CommandResult json = RunM3po("bounds --theorem 2 --gamma 0.9 --k 3 --eps-pi 0.2 --eps-m 0.1 --form series --json");
+  ASSERT_EQ(0, json.exit_code) << json.err;
+  EXPECT_EQ(NumberAfter(json.out, "discrepancy"), TableValue(r.out, "series")) << r.out << json.out;
 }
 
 // MBPO Theorem 4.2 as printed: 2 r_max [g^(k+1) ep/(1-g)^2 + (g^k + 2) ep/(1-g)
