@@ -91,15 +91,15 @@ void EstimateSettings::Validate() const {
   depth.Validate();
 }
 
-LiveEstimator::LiveEstimator(const WindowLayout& layout, const Eigen::VectorXd& action_low,
-                             const Eigen::VectorXd& action_high, const MetaPolicySettings& policy,
+LiveEstimator::LiveEstimator(const WindowLayout& layout, const envs::EnvSpec& env, const MetaPolicySettings& policy,
                              const TrainerSettings& settings, std::uint64_t pi_d_seed, std::uint64_t seed,
                              std::uint64_t study_seed)
     : settings_(settings),
+      resolution_(EpsResolutionOf(settings, env)),
       est_settings_(EstimateSettingsOf(settings)),
       layout_(layout),
       rng_(seed),
-      pi_d_(layout, action_low, action_high, PiDSettings(policy, settings, est_settings_), pi_d_seed),
+      pi_d_(layout, env.action_low, env.action_high, PiDSettings(policy, settings, est_settings_), pi_d_seed),
       slope_window_(est_settings_.slope),
       collection_(layout.act_dim),
       study_resolutions_(EpsStudyResolutions(settings)),
@@ -202,10 +202,9 @@ const Estimates& LiveEstimator::Measure(const EstimateInputs& in) {
   study_.clear();
   if (in.model != nullptr && in.model_fitted && in.model->dynamics() != nullptr) {
     DynamicsModel& model = *in.model->dynamics();
-    const bool per_std = settings_.eps_resolution_per_std == 1;
+    const bool per_std = resolution_.per_std;
     const Eigen::VectorXd output_std = per_std || !study_resolutions_.empty() ? OutputStd(d_env) : Eigen::VectorXd();
-    const estimators::ModelErrorSettings error =
-        StudySetting(es.model_error, settings_.eps_resolution, per_std, output_std);
+    const estimators::ModelErrorSettings error = StudySetting(es.model_error, resolution_.s, per_std, output_std);
     const bool per_dim = settings_.eps_aggregation == "per-dim";
     const long fresh = std::min<long>({in.since_fit, n_env, static_cast<long>(es.model_rows)});
     const long fresh_all = std::min<long>(in.since_fit, n_env);

@@ -65,13 +65,14 @@ struct EstimateInputs {
 // and the slope's window of (eps_pi, eps_m') points between epochs.
 class LiveEstimator {
  public:
-  // policy: pi_phi's architecture, which pi_D shares; the run's settings give
-  // pi_D's learning rate and the model errors' resolution; pi_d_seed: pi_D's
-  // initial parameters; seed: the estimators' own generator; study_seed:
-  // the estimator study's (TrainerSettings::eps_study), one per measurement.
-  LiveEstimator(const WindowLayout& layout, const Eigen::VectorXd& action_low, const Eigen::VectorXd& action_high,
-                const MetaPolicySettings& policy, const TrainerSettings& settings, std::uint64_t pi_d_seed,
-                std::uint64_t seed, std::uint64_t study_seed);
+  // env: the action bounds and, with eps_resolution `auto`, the model errors'
+  // resolution; policy: pi_phi's architecture, which pi_D shares; the run's
+  // settings give pi_D's learning rate and the model errors' resolution;
+  // pi_d_seed: pi_D's initial parameters; seed: the estimators' own generator;
+  // study_seed: the estimator study's (TrainerSettings::eps_study), one per measurement.
+  LiveEstimator(const WindowLayout& layout, const envs::EnvSpec& env, const MetaPolicySettings& policy,
+                const TrainerSettings& settings, std::uint64_t pi_d_seed, std::uint64_t seed,
+                std::uint64_t study_seed);
 
   // The policy that collects D_env's next step: the uniform random one, or
   // pi_phi acting on (window, obs) (one row each), whose pre-tanh Gaussian
@@ -100,6 +101,7 @@ class LiveEstimator {
 
  private:
   TrainerSettings settings_;
+  EpsResolution resolution_;  // settings_.eps_resolution with `auto` resolved.
   EstimateSettings est_settings_;
   WindowLayout layout_;
   std::mt19937_64 rng_;

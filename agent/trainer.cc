@@ -82,8 +82,7 @@ Trainer::Trainer(const TrainerSettings& settings, const std::string& out_dir, bo
     rollout_ = std::make_unique<BranchedRollout>(
         layout_, kRolloutBatch, [env](const Eigen::VectorXf& o) { return env->IsTerminal(o.cast<double>()); });
     // Measured from their own generator, so that measuring never changes training.
-    estimator_ = std::make_unique<LiveEstimator>(layout_, env_->Spec().action_low, env_->Spec().action_high,
-                                                 MakeSacSettings(settings_).policy, settings_,
+    estimator_ = std::make_unique<LiveEstimator>(layout_, env_->Spec(), MakeSacSettings(settings_).policy, settings_,
                                                  common::DeriveSeed(settings_.seed, 4), common::DeriveSeed(settings_.seed, 5),
                                                  common::DeriveSeed(settings_.seed, 7));
     if (!EpsStudyResolutions(settings_).empty()) study_log_ = std::make_unique<StudyLog>(out_dir + "/estimates-study.csv");

@@ -66,7 +66,7 @@ struct Assign {
       try {
         if constexpr (std::is_floating_point_v<T>) {
           if (text == "auto") {
-            f = kAutoTargetEntropy;  // The one automatic value (Validate allows it where it means something).
+            f = kAutoSetting;
             used = text.size();
           } else {
             f = static_cast<T>(std::stod(text, &used));
@@ -129,6 +129,11 @@ std::vector<double> EpsStudyResolutions(const TrainerSettings& s) {
     Range("eps_study", "at most " + std::to_string(kMaxStudyResolutions) + " resolutions", s.eps_study);
   }
   return out;
+}
+
+EpsResolution EpsResolutionOf(const TrainerSettings& settings, const envs::EnvSpec& env) {
+  if (std::isnan(settings.eps_resolution)) return {env.model_error_resolution, env.model_error_resolution_per_std};
+  return {settings.eps_resolution, settings.eps_resolution_per_std == 1};
 }
 
 void TrainerSettings::Validate() const {
@@ -211,9 +216,13 @@ void TrainerSettings::Validate() const {
     Range("l2a_mppi_samples * l2a_mppi_horizon", "at most 10000000",
           std::to_string(static_cast<long>(l2a.mppi.samples) * l2a.mppi.horizon));
   }
-  Within("eps_resolution", eps_resolution, 1e-9, 1e9);
+  if (!std::isnan(eps_resolution)) Within("eps_resolution", eps_resolution, 1e-9, 1e9);
   if (eps_resolution_per_std != 0 && eps_resolution_per_std != 1) {
     Range("eps_resolution_per_std", "0 or 1", std::to_string(eps_resolution_per_std));
+  }
+  if (std::isnan(eps_resolution) && eps_resolution_per_std == 1) {
+    Range("eps_resolution_per_std", "0 with eps_resolution = auto (the environment sets both; give a number to choose)",
+          "1");
   }
   if (eps_aggregation != "joint" && eps_aggregation != "per-dim") {
     Range("eps_aggregation", "joint or per-dim", eps_aggregation);

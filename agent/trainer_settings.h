@@ -10,6 +10,7 @@
 #include "agent/model/dynamics_ensemble.h"
 #include "agent/model/meta_model.h"
 #include "agent/policy/sac.h"
+#include "envs/env.h"
 
 namespace m3po::agent {
 
@@ -43,6 +44,9 @@ struct TrainerLimits {
   static constexpr long kMaxThreads = 1024;
   static constexpr long kMaxNanFailures = 1000000;
 };
+
+// A double setting's automatic value, written `auto`; Validate allows it where it means something.
+inline constexpr double kAutoSetting = kAutoTargetEntropy;
 
 struct TrainerSettings {
   // Run.
@@ -98,7 +102,8 @@ struct TrainerSettings {
   int model_fit_rows = 100000;          // A refit uses D_env (less the eps_m hold-out) up to this many rows, else a sample.
   double eps_m_holdout = 0.1;           // Share of D_env no model fit ever uses: eps_m is measured on it
                                         // (chosen by a hash of each step's index; 0: eps_m not measured).
-  double eps_resolution = 0.1;          // s of the smoothed TV (estimators/model_error.h) for eps_m, eps_m', E_j ...
+  double eps_resolution = kAutoSetting; // s of the smoothed TV (estimators/model_error.h) for eps_m, eps_m',
+                                        // E_j ... `auto`: the env's (EnvSpec::model_error_resolution and its units) ...
   int eps_resolution_per_std = 0;       // ... in target units (0), or s times each output's std over D_env (1):
                                         // with many outputs of different scales (MuJoCo) a fixed s saturates TV at 1.
   std::string eps_aggregation = "joint"; // Model errors over the outputs: joint (Monte Carlo TV of the joint law)
@@ -171,9 +176,11 @@ void VisitSettings(TrainerSettings& s, Visitor&& v) {
   v("model-max-epochs", s.model_max_epochs, "cap on passes over D_env per model refit");
   v("model-fit-rows", s.model_fit_rows, "rows of D_env a model refit uses at most");
   v("eps-m-holdout", s.eps_m_holdout, "share of D_env the model never fits on, where eps_m is measured, in [0, 0.5]");
-  v("eps-resolution", s.eps_resolution, "resolution s of the smoothed-TV model errors (eps_m, eps_m', E_j), > 0");
+  v("eps-resolution", s.eps_resolution,
+    "resolution s of the smoothed-TV model errors (eps_m, eps_m', E_j), > 0, or auto: the environment's s and "
+    "units (m3po env info: 0.1 target units on point-mass, 1 output std on the MuJoCo tasks)");
   v("eps-resolution-per-std", s.eps_resolution_per_std,
-    "0: s in target units; 1: s times each output's standard deviation over D_env");
+    "with a numeric eps-resolution, 0: s in target units; 1: s times each output's standard deviation over D_env");
   v("eps-aggregation", s.eps_aggregation,
     "model errors over the outputs: joint (Monte Carlo TV) | per-dim (closed-form upper bound from per-dimension TVs)");
   v("eps-study", s.eps_study,
@@ -226,5 +233,12 @@ std::string FormatIntList(const std::vector<int>& v);
 // eps_study for an item that is not a number in [1e-9, 1e9] or for more than kMaxStudyResolutions.
 inline constexpr int kMaxStudyResolutions = 16;
 std::vector<double> EpsStudyResolutions(const TrainerSettings& s);
+
+// The resolution of a run's model errors: eps_resolution in its units, or, with `auto`, the env's.
+struct EpsResolution {
+  double s = 0.0;
+  bool per_std = false;  // s times each output's std over D_env, else in target units.
+};
+EpsResolution EpsResolutionOf(const TrainerSettings& settings, const envs::EnvSpec& env);
 
 }  // namespace m3po::agent

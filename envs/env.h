@@ -35,6 +35,11 @@ struct EnvSpec {
   double timestep = 0.0;            // Seconds per physics step.
   std::string task_process;         // One sentence: what the hidden task is and when it changes.
   EnvReference reference;           // The implementation this env follows and its deviations.
+  // The resolution s at which the smoothed-TV model errors (estimators/model_error.h) stay off
+  // their caps on this env's outputs (docs/estimators.md, "The choice"): in target units, or,
+  // where the outputs' scales differ by orders of magnitude, times each output's std.
+  double model_error_resolution = 0.1;
+  bool model_error_resolution_per_std = false;
 };
 
 // The hidden task, for logging only (the agent must not read it).

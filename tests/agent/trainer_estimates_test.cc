@@ -189,8 +189,11 @@ TEST(TrainerEstimatesTest, EpsResolutionSetsTheSmoothingOfEveryModelError) {
     EXPECT_GT(mid.eps_m_prime, coarse.eps_m_prime);
     EXPECT_LT(mid.eps_m_prime, fine.eps_m_prime);
   }
-  // Per-std differs from absolute at the same s (the point-mass outputs' stds are not 1).
-  EXPECT_NE(measure(0.1, 1, "std").eps_m_prime, measure(0.1, 0, "abs").eps_m_prime);
+  // Per-std differs from absolute at the same s (the point-mass outputs' stds are not 1); the
+  // default, auto, is point-mass's own 0.1 in target units (EnvSpec::model_error_resolution).
+  const double abs = measure(0.1, 0, "abs").eps_m_prime;
+  EXPECT_NE(measure(0.1, 1, "std").eps_m_prime, abs);
+  EXPECT_EQ(measure(kAutoSetting, 0, "auto").eps_m_prime, abs);
 }
 
 TEST(EpsMHoldoutTest, IsAFixedShareOfTheStepsIndependentOfOrder) {

@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <stdexcept>
 
+#include "envs/registry.h"
 #include "support/error_of.h"
 
 namespace m3po::agent {
@@ -175,6 +177,39 @@ TEST(TrainerSettingsTest, EstimatorStudyResolutionsAreCheckedNamingTheSetting) {
   s.eps_study = "0.1";
   s.algo = "pearl";
   EXPECT_NE(ErrorOf([&] { s.Validate(); }).find("no model errors to study"), std::string::npos);
+}
+
+// `auto` takes s and its units from the environment (EnvSpec): point-mass's
+// 0.1 in target units, 1 output std on every MuJoCo task; a number takes
+// eps_resolution_per_std's units, which alone would be ambiguous with `auto`.
+TEST(TrainerSettingsTest, EpsResolutionAutoIsTheEnvironmentsAndANumberIsTheUsers) {
+  TrainerSettings s;
+  EXPECT_TRUE(std::isnan(s.eps_resolution));
+  EXPECT_NE(SettingsToIni(s).find("eps-resolution = auto"), std::string::npos);
+  for (const std::string& name : envs::EnvNames()) {
+    const EpsResolution r = EpsResolutionOf(s, envs::MakeEnv(name)->Spec());
+    if (name == "point-mass") {
+      EXPECT_EQ(r.s, 0.1);
+      EXPECT_FALSE(r.per_std);
+    } else {
+      EXPECT_EQ(r.s, 1.0) << name;
+      EXPECT_TRUE(r.per_std) << name;
+    }
+  }
+  const envs::EnvSpec cheetah = envs::MakeEnv("halfcheetah-fwd-bwd")->Spec();
+  ApplySetting("eps-resolution", "0.3", &s);
+  EXPECT_NO_THROW(s.Validate());
+  EXPECT_EQ(EpsResolutionOf(s, cheetah).s, 0.3);
+  EXPECT_FALSE(EpsResolutionOf(s, cheetah).per_std);
+  s.eps_resolution_per_std = 1;
+  EXPECT_TRUE(EpsResolutionOf(s, cheetah).per_std);
+  ApplySetting("eps-resolution", "auto", &s);
+  EXPECT_NE(ErrorOf([&] { s.Validate(); }).find("eps_resolution_per_std"), std::string::npos);
+  s = TrainerSettings();
+  for (const char* bad : {"0", "-1", "2e9"}) {
+    ApplySetting("eps-resolution", bad, &s);
+    EXPECT_NE(ErrorOf([&] { s.Validate(); }).find("eps_resolution"), std::string::npos) << bad;
+  }
 }
 
 }  // namespace

@@ -37,6 +37,10 @@ TEST(EnvCommand, InfoPrintsDimensionsTimestepAndTaskProcess) {
   EXPECT_TRUE(Contains(j.out, "\"obs_dim\": 45")) << j.out;
   EXPECT_TRUE(Contains(j.out, "\"act_dim\": 17")) << j.out;
   EXPECT_TRUE(Contains(j.out, "\"frame_skip\": 5")) << j.out;
+  EXPECT_TRUE(Contains(j.out, "\"model_error_resolution\": 1, \"model_error_resolution_per_std\": true")) << j.out;
+  EXPECT_TRUE(Contains(r.out, "model errors      s = 1 x each output's std")) << r.out;
+  const auto p = RunM3po("env info point-mass");
+  EXPECT_TRUE(Contains(p.out, "model errors      s = 0.1 in target units")) << p.out;
 }
 
 TEST(EnvCommand, InfoPrintsTheReferenceAndEveryDeviation) {
