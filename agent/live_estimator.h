@@ -101,7 +101,7 @@ class LiveEstimator {
 
  private:
   TrainerSettings settings_;
-  EpsResolution resolution_;  // settings_.eps_resolution with `auto` resolved.
+  envs::ModelErrorResolution resolution_;  // settings_.eps_resolution with `auto` resolved.
   EstimateSettings est_settings_;
   WindowLayout layout_;
   std::mt19937_64 rng_;

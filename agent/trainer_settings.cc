@@ -131,8 +131,8 @@ std::vector<double> EpsStudyResolutions(const TrainerSettings& s) {
   return out;
 }
 
-EpsResolution EpsResolutionOf(const TrainerSettings& settings, const envs::EnvSpec& env) {
-  if (std::isnan(settings.eps_resolution)) return {env.model_error_resolution, env.model_error_resolution_per_std};
+envs::ModelErrorResolution EpsResolutionOf(const TrainerSettings& settings, const envs::EnvSpec& env) {
+  if (std::isnan(settings.eps_resolution)) return env.model_error_resolution;
   return {settings.eps_resolution, settings.eps_resolution_per_std == 1};
 }
 

@@ -235,10 +235,6 @@ inline constexpr int kMaxStudyResolutions = 16;
 std::vector<double> EpsStudyResolutions(const TrainerSettings& s);
 
 // The resolution of a run's model errors: eps_resolution in its units, or, with `auto`, the env's.
-struct EpsResolution {
-  double s = 0.0;
-  bool per_std = false;  // s times each output's std over D_env, else in target units.
-};
-EpsResolution EpsResolutionOf(const TrainerSettings& settings, const envs::EnvSpec& env);
+envs::ModelErrorResolution EpsResolutionOf(const TrainerSettings& settings, const envs::EnvSpec& env);
 
 }  // namespace m3po::agent

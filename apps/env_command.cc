@@ -104,8 +104,8 @@ int RunInfo(const Args& args) {
     j.Add("name", s.name).Add("obs_dim", s.obs_dim).Add("act_dim", s.act_dim).Add("action_bounds", Bounds(s))
         .Add("episode_steps", s.episode_steps).Add("timestep", s.timestep).Add("frame_skip", s.frame_skip)
         .Add("dt", s.dt).Add("task_process", s.task_process).Add("reference", s.reference.follows)
-        .AddRaw("deviations", deviations).Add("model_error_resolution", s.model_error_resolution)
-        .Add("model_error_resolution_per_std", s.model_error_resolution_per_std);
+        .AddRaw("deviations", deviations).Add("model_error_resolution", s.model_error_resolution.s)
+        .Add("model_error_resolution_per_std", s.model_error_resolution.per_std);
     if (mj) {
       j.Add("nq", mj->Model().nq).Add("nv", mj->Model().nv).Add("nu", mj->Model().nu)
           .Add("total_mass", total_mass);
@@ -120,8 +120,8 @@ int RunInfo(const Args& args) {
             << "  timestep          " << Num(s.timestep) << " s x frame skip " << s.frame_skip << " = dt "
             << Num(s.dt) << " s\n"
             << "  task process      " << s.task_process << "\n"
-            << "  model errors      s = " << Num(s.model_error_resolution)
-            << (s.model_error_resolution_per_std ? " x each output's std" : " in target units")
+            << "  model errors      s = " << Num(s.model_error_resolution.s)
+            << (s.model_error_resolution.per_std ? " x each output's std" : " in target units")
             << " (m3po train's eps-resolution auto)\n";
   if (mj) {
     std::cout << "  physics           MuJoCo, nq " << mj->Model().nq << ", nv " << mj->Model().nv << ", nu "

@@ -22,6 +22,13 @@ struct EnvReference {
   std::vector<std::string> deviations;  // Every departure that remains, one sentence each.
 };
 
+// The resolution s of the smoothed-TV model errors (estimators/model_error.h): in target units,
+// or, where the outputs' scales differ by orders of magnitude, times each output's std.
+struct ModelErrorResolution {
+  double s = 0.1;
+  bool per_std = false;  // s times each output's std over D_env, else in target units.
+};
+
 // Static description of an environment. Every field is fixed after construction.
 struct EnvSpec {
   std::string name;                 // Registry name, e.g. "halfcheetah-fwd-bwd".
@@ -35,11 +42,9 @@ struct EnvSpec {
   double timestep = 0.0;            // Seconds per physics step.
   std::string task_process;         // One sentence: what the hidden task is and when it changes.
   EnvReference reference;           // The implementation this env follows and its deviations.
-  // The resolution s at which the smoothed-TV model errors (estimators/model_error.h) stay off
-  // their caps on this env's outputs (docs/estimators.md, "The choice"): in target units, or,
-  // where the outputs' scales differ by orders of magnitude, times each output's std.
-  double model_error_resolution = 0.1;
-  bool model_error_resolution_per_std = false;
+  // The resolution at which the smoothed-TV model errors stay off their caps on this env's
+  // outputs (docs/estimators.md, "The choice").
+  ModelErrorResolution model_error_resolution;
 };
 
 // The hidden task, for logging only (the agent must not read it).

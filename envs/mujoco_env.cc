@@ -67,8 +67,7 @@ EnvSpec MakeSpec(const MujocoEnvDefinition& def, const mjModel& m, const MujocoE
   // Joint positions, velocities up to ~10 and contact terms share one output vector: s = 1 output
   // std kept eps_m and eps_m' inside (0.05, 0.95) in every measured epoch on halfcheetah-fwd-bwd
   // and ant-fwd-bwd (docs/estimators.md); the other MuJoCo tasks take the same rule unmeasured.
-  spec.model_error_resolution = 1.0;
-  spec.model_error_resolution_per_std = true;
+  spec.model_error_resolution = {1.0, true};
   const auto [lo, hi] = SwitchSteps(s, spec.dt);
   if (s.switch_clock != SwitchClock::kNever) {
     spec.task_process += " after every U{" + std::to_string(lo) + ".." + std::to_string(hi) + "} steps (" +

@@ -187,7 +187,7 @@ TEST(TrainerSettingsTest, EpsResolutionAutoIsTheEnvironmentsAndANumberIsTheUsers
   EXPECT_TRUE(std::isnan(s.eps_resolution));
   EXPECT_NE(SettingsToIni(s).find("eps-resolution = auto"), std::string::npos);
   for (const std::string& name : envs::EnvNames()) {
-    const EpsResolution r = EpsResolutionOf(s, envs::MakeEnv(name)->Spec());
+    const envs::ModelErrorResolution r = EpsResolutionOf(s, envs::MakeEnv(name)->Spec());
     if (name == "point-mass") {
       EXPECT_EQ(r.s, 0.1);
       EXPECT_FALSE(r.per_std);
