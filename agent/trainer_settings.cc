@@ -1,6 +1,7 @@
 #include "agent/trainer_settings.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 #include <type_traits>
 
@@ -97,6 +98,16 @@ std::string Show(unsigned long v) { return std::to_string(v); }
 std::string Show(int v) { return std::to_string(v); }
 std::string Show(long v) { return std::to_string(v); }
 std::string Show(double v) { return std::isnan(v) ? "auto" : common::FormatNumber(v); }
+
+// Builds before the `auto` spelling wrote SAC's automatic entropy target as
+// -1e9 (any value <= -1e8 meant -|A|), so the config.ini of their runs says so;
+// read it as they meant it, so that `m3po train --config` runs them again.
+std::string LegacySpelling(const std::string& key, const std::string& text) {
+  if (key != "target-entropy") return text;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  return !text.empty() && *end == '\0' && v <= -1e8 ? "auto" : text;
+}
 
 }  // namespace
 
@@ -278,10 +289,11 @@ void LoadSettingsIni(const std::string& text, const std::string& file_name, Trai
 void ApplySetting(const std::string& name, const std::string& text, TrainerSettings* s) {
   std::string key = name;
   for (char& c : key) c = c == '_' ? '-' : c;
+  const std::string value = LegacySpelling(key, text);
   bool found = false;
   VisitSettings(*s, [&](const char* n, auto& field, const char*) {
     if (key == n) {
-      Assign{key, text}(field);
+      Assign{key, value}(field);
       found = true;
     }
   });

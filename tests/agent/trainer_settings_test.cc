@@ -93,6 +93,21 @@ TEST(TrainerSettingsTest, IniRoundTripsEverySetting) {
   EXPECT_EQ(back.seed, s.seed);
 }
 
+// A config.ini written before `auto` existed says target-entropy = -1000000000
+// (then: any value <= -1e8 meant -|A|); it must run again as it ran.
+TEST(TrainerSettingsTest, OlderConfigsAutomaticEntropyTargetReadsAsAuto) {
+  TrainerSettings s;
+  LoadSettingsIni("target-entropy = -1000000000\n", "old/config.ini", &s);
+  EXPECT_TRUE(std::isnan(s.target_entropy));
+  EXPECT_NE(SettingsToIni(s).find("\ntarget-entropy = auto\n"), std::string::npos);
+  ApplySetting("target-entropy", "-1e8", &s);
+  EXPECT_TRUE(std::isnan(s.target_entropy));
+  ApplySetting("target-entropy", "-99999999", &s);  // A number, however large, is the user's.
+  EXPECT_EQ(s.target_entropy, -99999999.0);
+  ApplySetting("target_entropy", "-3", &s);
+  EXPECT_EQ(s.target_entropy, -3.0);
+}
+
 TEST(TrainerSettingsTest, IniErrorsNameFileAndLine) {
   TrainerSettings s;
   EXPECT_NE(ErrorOf([&] { LoadSettingsIni("epochs = 3\n\nbogus = 1\n", "run.ini", &s); }).find("run.ini:3"),
