@@ -12,7 +12,7 @@ namespace {
 // again over these; anything else means the folder is not a run's.
 bool IsRunFile(const std::string& name) {
   for (const std::string f : {"config.ini", "progress.csv", "estimates-study.csv", "events.log", "checkpoint.bin",
-                              "train.log", "sweep-done", "sweep-failed"}) {
+                              "train.log", "sweep-done", "sweep-failed", "run.lock"}) {
     if (name == f || name.rfind(f + ".tmp.", 0) == 0) return true;
   }
   return false;
@@ -35,6 +35,22 @@ void CheckFreshRunDirectory(const std::string& dir) {
                                   "', which no run writes: give a new or empty directory (nothing was written)");
     }
   }
+}
+
+std::unique_ptr<common::FileLock> LockRunDirectory(const std::string& dir, bool resuming) {
+  if (!resuming) {
+    CheckFreshRunDirectory(dir);
+    std::filesystem::create_directories(dir);
+  }
+  std::unique_ptr<common::FileLock> lock;
+  try {
+    lock = std::make_unique<common::FileLock>(dir + "/run.lock");
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error("run directory " + dir + " is in use by another trainer (" + e.what() +
+                             "); wait for it to end or stop it");
+  }
+  if (!resuming) CheckFreshRunDirectory(dir);  // Now that no other trainer can write here.
+  return lock;
 }
 
 }  // namespace m3po::agent

@@ -52,6 +52,7 @@ Trainer::Trainer(const TrainerSettings& settings, const std::string& out_dir) : 
 Trainer::Trainer(const TrainerSettings& settings, const std::string& out_dir, bool resuming)
     : settings_((settings.Validate(), settings)),
       dir_(out_dir),
+      lock_(LockRunDirectory(dir_, resuming)),  // Before anything is built or written.
       schedule_(KSchedule::Parse(settings.k_schedule)),
       env_(envs::MakeEnv(settings.env)),
       // Without a context encoder or meta-model nothing reads the history: one-step windows.
@@ -101,8 +102,6 @@ Trainer::Trainer(const TrainerSettings& settings, const std::string& out_dir, bo
   env_action_.setZero(layout_.act_dim);
   decision_ = Decide();
   if (!resuming) {
-    CheckFreshRunDirectory(dir_);
-    std::filesystem::create_directories(dir_);
     common::WriteFileAtomically(dir_ + "/config.ini", SettingsToIni(settings_));
     common::WriteFileAtomically(dir_ + "/events.log", "");
     last_good_sac_ = sac_->EncodeState();

@@ -7,7 +7,8 @@
 //   l2a    no SAC: MPPI on a MAML dynamics model adapted to the last M steps (GrBAL).
 // One run lives in one directory: config.ini (resolved settings, written at
 // start), progress.csv (docs/logs.md), checkpoint.bin (every epoch, atomic)
-// and events.log (non-finite updates and restores). docs/trainer.md has the
+// events.log (non-finite updates and restores) and run.lock (held while a
+// trainer runs there: one per directory). docs/trainer.md has the
 // loop as implemented and every deviation from the paper.
 #pragma once
 
@@ -35,6 +36,7 @@
 #include "agent/trainer_settings.h"
 #include "agent/update_guard.h"
 #include "common/byte_io.h"
+#include "common/file_lock.h"
 #include "envs/env.h"
 
 namespace m3po::agent {
@@ -115,6 +117,7 @@ class Trainer {
 
   TrainerSettings settings_;
   std::string dir_;
+  std::unique_ptr<common::FileLock> lock_;  // dir_/run.lock: the only trainer in dir_ (LockRunDirectory).
   KSchedule schedule_;
   std::unique_ptr<envs::Env> env_;
   WindowLayout layout_;

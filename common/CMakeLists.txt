@@ -5,6 +5,7 @@ add_library(m3po_common
   csv.cc
   csv_log.cc
   file_io.cc
+  file_lock.cc
   ini.cc
   number_format.cc
   seed.cc

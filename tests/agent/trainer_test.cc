@@ -1,6 +1,7 @@
 #include "agent/trainer.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -191,6 +192,32 @@ TEST(TrainerTest, WritesResolvedConfigAndRefusesToOverwriteARun) {
   EXPECT_THROW(Trainer::Resume(TempDir("nothing_here")), std::invalid_argument);
 }
 
+// One trainer per run folder (dir/run.lock): a second one, fresh or resuming,
+// is refused naming the folder and the first one's process while it lives.
+TEST(TrainerTest, ASecondTrainerInTheSameFolderIsRefusedWhileTheFirstRuns) {
+  TrainerSettings s = Tiny("pearl");
+  s.epochs = 2;
+  const std::string d = TempDir("locked");
+  auto refusal = [&](auto&& start) {
+    try {
+      start();
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const std::string held = "run directory " + d + " is in use by another trainer (" + d +
+                           "/run.lock is locked by process " + std::to_string(::getpid()) + ")";
+  {
+    Trainer first(s, d);
+    EXPECT_NE(refusal([&] { Trainer second(s, d); }).find(held), std::string::npos);
+    first.Run(nullptr, 1);
+    EXPECT_NE(refusal([&] { Trainer::Resume(d); }).find(held), std::string::npos);
+  }
+  std::unique_ptr<Trainer> resumed = Trainer::Resume(d);  // The first one has let go.
+  EXPECT_EQ(resumed->epoch(), 1);
+}
+
 TEST(TrainerTest, CorruptCheckpointIsAnErrorNamingTheFile) {
   TrainerSettings s = Tiny("pearl");
   s.epochs = 1;
@@ -362,18 +389,20 @@ TEST(TrainerTest, NonFiniteUpdatesAreSkippedLoggedAndRepeatedOnesStopTheRun) {
   EXPECT_EQ(column(last, nan_col), "2");
 
   const std::string stop = TempDir("nan_stop");
-  Trainer t(s, stop);
-  t.set_hooks({[](long samples, int, TransitionBatch& b) {
-    if (samples > 150) b.reward.setConstant(std::numeric_limits<float>::infinity());  // from epoch 1 on
-  }});
-  try {
-    t.Run(nullptr);
-    FAIL() << "expected the run to stop";
-  } catch (const std::runtime_error& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("3 non-finite updates in a row"), std::string::npos) << what;
-    EXPECT_NE(what.find("events.log"), std::string::npos) << what;
-  }
+  {
+    Trainer t(s, stop);
+    t.set_hooks({[](long samples, int, TransitionBatch& b) {
+      if (samples > 150) b.reward.setConstant(std::numeric_limits<float>::infinity());  // from epoch 1 on
+    }});
+    try {
+      t.Run(nullptr);
+      FAIL() << "expected the run to stop";
+    } catch (const std::runtime_error& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("3 non-finite updates in a row"), std::string::npos) << what;
+      EXPECT_NE(what.find("events.log"), std::string::npos) << what;
+    }
+  }  // The stopped trainer's process ends (and lets go of the folder) ...
   std::unique_ptr<Trainer> resumed = Trainer::Resume(stop);  // epoch 0's checkpoint survives
   EXPECT_EQ(resumed->epoch(), 1);
 }
