@@ -49,12 +49,38 @@ struct Loaded {
   std::string trainer;     // Absolute or a name with '/'.
 };
 
+// config.ini's values as this build writes them (sw::SettingsSpelling). A
+// value this build refuses is kept as written, so that it differs from the
+// sweep's; a key it does not know (a setting since removed) is dropped.
+std::map<std::string, std::string> SpellAsThisBuild(const std::map<std::string, std::string>& config) {
+  namespace a = m3po::agent;
+  static const std::map<std::string, std::string> defaults =
+      sw::KeyValues(a::SettingsToIni(a::TrainerSettings()), "the default settings");
+  a::TrainerSettings s;
+  std::map<std::string, std::string> refused;
+  for (const auto& [key, value] : config) {
+    if (!defaults.count(key)) continue;
+    try {
+      a::ApplySetting(key, value, &s);
+    } catch (const std::invalid_argument&) {
+      refused[key] = value;
+    }
+  }
+  std::map<std::string, std::string> spelt;
+  for (const auto& [key, value] : sw::KeyValues(a::SettingsToIni(s), "config.ini")) {
+    if (config.count(key)) spelt[key] = refused.count(key) ? refused.at(key) : value;
+  }
+  return spelt;
+}
+
 // Every run's settings as this build's `m3po train` would resolve them
 // ([train] config, then the [train] values, then the grid's), validated the
 // way it validates them, so that a bad sweep file fails at `sweep plan` or
 // before `sweep run` starts anything rather than run by run once a sweep is
-// under way. Runs differing only in their seed are checked once.
-void CheckTrainSettings(const sw::SweepFile& sweep, const std::vector<sw::Run>& runs) {
+// under way (runs differing only in their seed are validated once), and kept
+// in each run's `settings`, so that a run folder made with other settings is
+// a conflict rather than this run (sw::InspectRun).
+void ResolveTrainSettings(const sw::SweepFile& sweep, std::vector<sw::Run>* runs) {
   namespace a = m3po::agent;
   a::TrainerSettings base;
   for (size_t i = 0; i < sweep.train_flags.size(); ++i) {
@@ -77,22 +103,26 @@ void CheckTrainSettings(const sw::SweepFile& sweep, const std::vector<sw::Run>& 
   }
   const std::vector<std::string>& envs = envs::EnvNames();
   std::set<std::string> checked;
-  for (const sw::Run& run : runs) {
-    if (!checked.insert(run.env + "/" + run.algo + "/" + run.k_schedule).second) continue;
-    if (std::find(envs.begin(), envs.end(), run.env) == envs.end()) {
-      throw std::invalid_argument(sweep.path + ": [grid] envs: unknown environment '" + run.env + "' (m3po env list)");
-    }
+  for (sw::Run& run : *runs) {
     a::TrainerSettings s = base;
     s.env = run.env;
     s.algo = run.algo;
     if (!run.k_schedule.empty()) s.k_schedule = run.k_schedule;
     s.seed = static_cast<unsigned long>(run.seed);
     s.epochs = sweep.epochs;
-    try {
-      s.Validate();
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(sweep.path + ": run " + run.name + " (and every seed of it): " + e.what());
+    if (checked.insert(run.env + "/" + run.algo + "/" + run.k_schedule).second) {
+      if (std::find(envs.begin(), envs.end(), run.env) == envs.end()) {
+        throw std::invalid_argument(sweep.path + ": [grid] envs: unknown environment '" + run.env +
+                                    "' (m3po env list)");
+      }
+      try {
+        s.Validate();
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(sweep.path + ": run " + run.name + " (and every seed of it): " + e.what());
+      }
     }
+    run.settings = sw::KeyValues(a::SettingsToIni(s), run.name);
+    run.spelling = SpellAsThisBuild;
   }
 }
 
@@ -105,7 +135,7 @@ Loaded Load(const po::variables_map& vm) {
   l.runs = sw::ExpandGrid(l.sweep);
   l.trainer = vm.count("trainer") ? vm["trainer"].as<std::string>() : l.sweep.trainer;
   // Another trainer (a different build, a test's stand-in) has its own settings to check.
-  if (l.trainer.empty()) CheckTrainSettings(l.sweep, l.runs);
+  if (l.trainer.empty()) ResolveTrainSettings(l.sweep, &l.runs);
   if (l.trainer.empty()) l.trainer = sw::SelfExecutable();
   if (l.trainer.find('/') != std::string::npos) l.trainer = fs::absolute(l.trainer).lexically_normal().string();
   return l;
@@ -145,13 +175,15 @@ int RunPlan(const Args& args) {
   }
   std::cout << "finished " << counts[sw::RunState::kFinished] << ", interrupted "
             << counts[sw::RunState::kInterrupted] << ", not started " << counts[sw::RunState::kNotStarted]
-            << ", conflicts " << counts[sw::RunState::kConflict] << "\n";
+            << ", conflicts " << counts[sw::RunState::kConflict] << ", running " << counts[sw::RunState::kRunning]
+            << "\n";
   return 0;
 }
 
 int Summarise(const sw::LocalReport& r) {
   std::cout << "done: " << r.finished << " finished now, " << r.skipped << " already finished, " << r.failed
-            << (r.stopped ? " stopped or failed" : " failed") << ", " << r.conflicts << " conflicts\n";
+            << (r.stopped ? " stopped or failed" : " failed") << ", " << r.conflicts << " conflicts"
+            << (r.running ? ", " + std::to_string(r.running) + " running elsewhere (not finished)" : "") << "\n";
   if (r.stopped) {
     std::cerr << "m3po sweep: stopped by a signal; run the same command again to resume\n";
     return 130;
@@ -191,18 +223,23 @@ int RunRun(const Args& args) {
   if (!vm["jobs"].defaulted()) throw std::invalid_argument("--jobs is for --backend local (Slurm: [slurm] max_parallel)");
   std::vector<int> todo;
   int conflicts = 0;
+  int running = 0;
   for (const sw::Run& r : l.runs) {
     const sw::RunStatus st = sw::InspectRun(r, l.sweep.epochs);
     if (st.state == sw::RunState::kConflict) {
       std::cerr << "conflict " << r.name << ": " << st.detail << "\n";
       ++conflicts;
+    } else if (st.state == sw::RunState::kRunning) {
+      std::cout << "running  " << r.name << ": " << st.detail << " (not submitted)\n";
+      ++running;
     } else if (st.state != sw::RunState::kFinished) {
       todo.push_back(r.index);
     }
   }
   if (conflicts) throw std::runtime_error(std::to_string(conflicts) + " run folder(s) conflict with " + l.sweep_path);
   if (todo.empty()) {
-    std::cout << "all " << l.runs.size() << " runs of " << l.sweep.name << " are finished; nothing to submit\n";
+    std::cout << "all " << l.runs.size() << " runs of " << l.sweep.name << " are finished"
+              << (running ? " or running" : "") << "; nothing to submit\n";
     return 0;
   }
   sw::SlurmScriptInputs in;
@@ -212,7 +249,8 @@ int RunRun(const Args& args) {
   if (vm.count("trainer")) in.trainer = l.trainer;
   const std::string script = sw::WriteSlurmScript(l.sweep, sw::SlurmScript(l.sweep, l.runs, todo, in));
   std::cout << "wrote " << script << " (" << todo.size() << " array tasks of " << l.runs.size() << " runs; "
-            << l.runs.size() - todo.size() << " finished)\n";
+            << l.runs.size() - todo.size() - running << " finished"
+            << (running ? ", " + std::to_string(running) + " running" : "") << ")\n";
   if (vm["dry-run"].as<bool>()) {
     std::cout << "dry run: not submitted; submit with: sbatch " << sw::ShellQuote(script) << "\n";
     return 0;

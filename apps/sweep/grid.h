@@ -2,12 +2,19 @@
 // unique folder name, and the `m3po train` arguments that run it.
 #pragma once
 
+#include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "apps/sweep/sweep_file.h"
 
 namespace m3po::sweep {
+
+// config.ini's key-values as the trainer now spells them (0.1 for an older
+// build's 0.10000000000000001, auto for its -1e9), without the keys it does not know.
+using SettingsSpelling =
+    std::function<std::map<std::string, std::string>(const std::map<std::string, std::string>&)>;
 
 struct Run {
   int index = 0;           // Position in the grid, from 0 (the Slurm array index).
@@ -16,6 +23,12 @@ struct Run {
   std::string k_schedule;  // Empty for pearl, which has no model rollouts and so no k.
   long seed = 0;
   std::string dir;         // out/name.
+  // Every `m3po train` setting of the run as config.ini spells it (the [train]
+  // config and values with the grid's over them). Filled by the CLI, which
+  // knows the trainer's settings; empty when the trainer is another build,
+  // and then InspectRun checks env, algo, k-schedule, seed and epochs only.
+  std::map<std::string, std::string> settings;
+  SettingsSpelling spelling;  // Applied to config.ini before comparing it with settings; empty: as written.
 };
 
 // The product envs x algos x k_schedules x seeds, seeds varying fastest,

@@ -134,6 +134,9 @@ LocalReport RunLocal(const SweepFile& sweep, const std::vector<Run>& runs, const
     } else if (st.state == RunState::kConflict) {
       ++report.conflicts;
       log << "conflict " << r.name << ": " << st.detail << "\n";
+    } else if (st.state == RunState::kRunning) {
+      ++report.running;
+      log << "running  " << r.name << ": " << st.detail << "\n";
     } else {
       todo.emplace_back(&r, st.state == RunState::kInterrupted);
     }

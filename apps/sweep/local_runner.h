@@ -26,8 +26,9 @@ struct LocalReport {
   int finished = 0;    // Ran to completion now.
   int failed = 0;      // Trainer exited non-zero (recorded in the run's sweep-failed).
   int conflicts = 0;   // Folder at odds with the sweep file; not touched.
+  int running = 0;     // A trainer outside this sweep holds the folder's run.lock; left to it.
   bool stopped = false;  // SIGINT/SIGTERM/SIGHUP arrived: no new runs, running ones were stopped.
-  bool ok() const { return failed == 0 && conflicts == 0 && !stopped; }
+  bool ok() const { return failed == 0 && conflicts == 0 && running == 0 && !stopped; }
 };
 
 // Runs the given runs (from ExpandGrid). Prints one line per start and end to

@@ -1,10 +1,13 @@
 #include "apps/sweep/run_status.h"
 
+#include <algorithm>
 #include <filesystem>
+#include <iterator>
 #include <stdexcept>
 
 #include "common/csv.h"
 #include "common/file_io.h"
+#include "common/file_lock.h"
 #include "common/ini.h"
 
 namespace m3po::sweep {
@@ -27,19 +30,31 @@ std::string ToString(RunState state) {
     case RunState::kInterrupted: return "interrupted";
     case RunState::kFinished: return "finished";
     case RunState::kConflict: return "conflict";
+    case RunState::kRunning: return "running";
   }
   return "?";
 }
 
-std::map<std::string, std::string> ReadKeyValues(const std::string& path) {
+std::map<std::string, std::string> KeyValues(const std::string& text, const std::string& name) {
   std::map<std::string, std::string> kv;
-  for (const common::IniEntry& e : common::ParseIni(common::ReadFile(path), path)) kv[e.key] = e.value;
+  for (const common::IniEntry& e : common::ParseIni(text, name)) kv[e.key] = e.value;
   return kv;
+}
+
+std::map<std::string, std::string> ReadKeyValues(const std::string& path) {
+  return KeyValues(common::ReadFile(path), path);
 }
 
 RunStatus InspectRun(const Run& run, int epochs) {
   RunStatus st;
   const fs::path dir(run.dir);
+  if (const long holder = common::FileLock::Holder((dir / kLockFile).string()); holder != 0) {
+    st.state = RunState::kRunning;
+    st.detail = "a trainer is running in it now (" +
+                (holder > 0 ? "process " + std::to_string(holder) : std::string("process id not yet written")) +
+                "); left to it";
+    return st;
+  }
   if (fs::exists(dir / kFailedFile)) st.failure = Trim(common::ReadFile((dir / kFailedFile).string()));
 
   long steps_per_epoch = -1;
@@ -50,15 +65,36 @@ RunStatus InspectRun(const Run& run, int epochs) {
                                                      {"k-schedule", run.k_schedule},
                                                      {"seed", std::to_string(run.seed)},
                                                      {"epochs", std::to_string(epochs)}};
+    const std::string remedy = " (use another out folder, or remove this run folder)";
     for (const auto& [key, value] : want) {
       if (key == "k-schedule" && run.k_schedule.empty()) continue;  // pearl: the trainer's default.
       const auto it = kv.find(key);
       if (it != kv.end() && it->second != value) {
         st.state = RunState::kConflict;
         st.detail = (dir / kConfigFile).string() + " has " + key + " = " + it->second + ", the sweep asks for " +
-                    value + " (use another out folder, or remove this run folder)";
+                    value + remedy;
         return st;
       }
+    }
+    std::string differences;
+    int n_differences = 0;
+    const std::map<std::string, std::string> found = run.spelling ? run.spelling(kv) : kv;
+    for (const auto& [key, value] : run.settings) {
+      if (std::find(std::begin(kResultNeutralSettings), std::end(kResultNeutralSettings), key) !=
+          std::end(kResultNeutralSettings)) {
+        continue;
+      }
+      const auto it = found.find(key);
+      if (it == found.end() || it->second == value) continue;
+      if (++n_differences <= 3) {
+        differences += (differences.empty() ? "" : ", ") + key + " = " + it->second + " (the sweep: " + value + ")";
+      }
+    }
+    if (n_differences > 0) {
+      st.state = RunState::kConflict;
+      st.detail = (dir / kConfigFile).string() + " has " + differences +
+                  (n_differences > 3 ? " and " + std::to_string(n_differences - 3) + " more" : "") + remedy;
+      return st;
     }
     const auto spe = kv.find("steps-per-epoch");
     if (spe != kv.end()) {

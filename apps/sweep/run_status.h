@@ -14,6 +14,7 @@ namespace m3po::sweep {
 inline constexpr const char* kConfigFile = "config.ini";       // Resolved settings, written at start.
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";  // Written after every epoch.
 inline constexpr const char* kProgressFile = "progress.csv";   // docs/logs.md.
+inline constexpr const char* kLockFile = "run.lock";           // Locked by the trainer running in the folder.
 inline constexpr const char* kLogFile = "train.log";           // The trainer's stdout and stderr, appended.
 inline constexpr const char* kDoneFile = "sweep-done";         // The trainer exited 0.
 inline constexpr const char* kFailedFile = "sweep-failed";     // The last attempt exited non-zero.
@@ -23,6 +24,7 @@ enum class RunState {
   kInterrupted,  // A checkpoint but not finished: `m3po train --resume DIR`.
   kFinished,     // Skip it.
   kConflict,     // config.ini disagrees with the sweep (another budget or grid point): never touched.
+  kRunning,      // A trainer holds the folder's run.lock now (another sweep or shell): left to it.
 };
 
 std::string ToString(RunState state);
@@ -36,16 +38,28 @@ struct RunStatus {
   std::string detail;     // One line for `m3po sweep plan`.
 };
 
-// The `key = value` lines ('#' comments) of an INI file such as the trainer's
-// config.ini; throws naming the file (and line) when it cannot be read or parsed.
+// The `key = value` lines ('#' comments) of INI text such as the trainer's
+// config.ini ('_' in keys read as '-'); throws naming `name` and the line when
+// it cannot be parsed. ReadKeyValues reads the file at path.
+std::map<std::string, std::string> KeyValues(const std::string& text, const std::string& name);
 std::map<std::string, std::string> ReadKeyValues(const std::string& path);
+
+// Settings that do not change a run's results (the trainer gives the same bits
+// on any thread count), so a run folder may differ from the sweep in them.
+inline constexpr const char* kResultNeutralSettings[] = {"threads"};
 
 // A run is finished when its folder holds sweep-done (its trainer exited 0:
 // `m3po train` returns 0 only after its last epoch), or, for runs not made by
 // a sweep, when progress.csv's last row has samples >= epochs x
 // steps-per-epoch of config.ini. It conflicts when config.ini's env, algo,
 // k-schedule, seed or epochs differ from the run's. Interrupted: a
-// checkpoint.bin and neither of those.
+// checkpoint.bin and neither of those. Running: a trainer holds run.lock
+// (checked first: a running folder is left alone whatever it holds).
+// With run.settings filled it also conflicts when config.ini has any of those
+// settings at another value (kResultNeutralSettings aside): a folder left by
+// another sweep, an edited sweep file or a build with other defaults is not
+// this run, so it is neither skipped nor resumed. Keys only one side has (a
+// setting added or removed between builds) are not compared.
 RunStatus InspectRun(const Run& run, int epochs);
 
 }  // namespace m3po::sweep

@@ -10,7 +10,8 @@ foreach(t sweep_file grid run_status local_runner slurm collect)
   add_dependencies(sweep_${t}_test sweep_fake_trainer)
 endforeach()
 m3po_add_test(sweep_cli_test SOURCES sweep_command_test.cc sweep_test_util.cc LIBS m3po_sweep m3po_cli_test_support)
-target_compile_definitions(sweep_cli_test PRIVATE ${SWEEP_TEST_DEFS} M3PO_BINARY_FOR_TESTS="$<TARGET_FILE:m3po>")
+target_compile_definitions(sweep_cli_test PRIVATE ${SWEEP_TEST_DEFS} M3PO_BINARY_FOR_TESTS="$<TARGET_FILE:m3po>"
+                           M3PO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(sweep_cli_test sweep_fake_trainer)
 
 # A real single-node Slurm (munged, slurmctld, slurmd on localhost, generated

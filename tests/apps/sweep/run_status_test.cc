@@ -103,6 +103,45 @@ TEST(RunStatusTest, OtherBudgetOrGridPointConflicts) {
   EXPECT_EQ(InspectRun(r, 5).state, RunState::kConflict);
 }
 
+// With the run's settings known, any of them at another value in config.ini
+// (after the trainer's spelling) conflicts; threads and keys only one side has do not.
+TEST(RunStatusTest, OtherSettingsConflictAfterTheTrainersSpelling) {
+  TempDir dir;
+  sweep::Run r = MakeRun(dir);
+  r.settings = {{"env", "e"}, {"algo", "m3po"}, {"k-schedule", "fixed:1"}, {"seed", "4"}, {"epochs", "3"},
+                {"steps-per-epoch", "100"}, {"gamma", "0.99"}, {"threads", "1"}, {"added-since", "7"}};
+  r.spelling = [](const std::map<std::string, std::string>& kv) {
+    std::map<std::string, std::string> out = kv;
+    if (out.count("gamma") && out["gamma"] == "0.98999999999999999") out["gamma"] = "0.99";
+    return out;
+  };
+  WriteCheckpointedRun(r, Rows(1));
+  WriteText(r.dir + "/config.ini", Config(3) + "gamma = 0.98999999999999999\nthreads = 2\nremoved-since = 1\n");
+  EXPECT_EQ(InspectRun(r, 3).state, RunState::kInterrupted);
+  WriteText(r.dir + "/config.ini", Config(3) + "gamma = 0.9\n");
+  RunStatus st = InspectRun(r, 3);
+  EXPECT_EQ(st.state, RunState::kConflict);
+  EXPECT_NE(st.detail.find("has gamma = 0.9 (the sweep: 0.99) (use another out folder"), std::string::npos) << st.detail;
+  r.spelling = nullptr;  // As written: the long spelling is then another value.
+  WriteText(r.dir + "/config.ini", Config(3) + "gamma = 0.98999999999999999\n");
+  EXPECT_EQ(InspectRun(r, 3).state, RunState::kConflict);
+  r.settings.clear();  // Another build's trainer: only the grid's keys are checked.
+  EXPECT_EQ(InspectRun(r, 3).state, RunState::kInterrupted);
+}
+
+// More than three differences are counted, not all listed.
+TEST(RunStatusTest, ManyDifferencesAreSummarised) {
+  TempDir dir;
+  sweep::Run r = MakeRun(dir);
+  for (const char* key : {"a", "b", "c", "d", "e-key"}) r.settings[key] = "1";
+  WriteText(r.dir + "/config.ini", Config(3) + "a = 2\nb = 2\nc = 2\nd = 2\ne-key = 2\n");
+  const RunStatus st = InspectRun(r, 3);
+  EXPECT_EQ(st.state, RunState::kConflict);
+  EXPECT_NE(st.detail.find("a = 2 (the sweep: 1), b = 2 (the sweep: 1), c = 2 (the sweep: 1) and 2 more"),
+            std::string::npos)
+      << st.detail;
+}
+
 TEST(RunStatusTest, UnreadableProgressIsNotFinished) {
   TempDir dir;
   const sweep::Run r = MakeRun(dir);

@@ -11,6 +11,7 @@
 
 #include "apps/sweep/run_status.h"
 #include "common/csv.h"
+#include "common/file_lock.h"
 #include "common/number_format.h"
 #include "support/run_command.h"
 #include "sweep_test_util.h"
@@ -153,6 +154,100 @@ TEST(SweepCliTest, SlurmDryRunWritesTheScriptForUnfinishedRuns) {
   const auto r3 = RunM3po("sweep run " + dir / "s.ini" + " --backend slurm --sbatch /nonexistent/sbatch" + Fake());
   EXPECT_EQ(r3.exit_code, 1);
   EXPECT_TRUE(Has(r3.err, "/nonexistent/sbatch")) << r3.err;
+}
+
+// Without --trainer the plan knows every setting of a run, so a run folder
+// whose config.ini differs from the sweep in any of them is not this run: it
+// conflicts (naming the key and both values) rather than being resumed or
+// skipped. Spellings of the same value do not differ, nor does threads.
+TEST(SweepCliTest, RunFolderWithOtherSettingsConflicts) {
+  TempDir dir;
+  testing::WriteText(dir / "s.ini", "name = s\nout = runs\n[grid]\nenvs = point-mass\nalgos = m3po\n"
+                                    "k_schedules = fixed:1\nseeds = 0\nepochs = 2\n[train]\n"
+                                    "policy-updates-per-step = 3\ngamma = 0.99\n");
+  const std::string run = dir / "runs/point-mass__m3po__fixed-1__seed0";
+  const std::string same =
+      "env = point-mass\nalgo = m3po\nk-schedule = fixed:1\nseed = 0\nepochs = 2\n"
+      "gamma = 0.98999999999999999\n"  // An older build's spelling of 0.99.
+      "target-entropy = -1000000000\n"  // An older build's spelling of auto.
+      "threads = 2\n"                   // Results do not depend on it.
+      "a-removed-setting = 1\n";        // Not this build's: not compared.
+  testing::WriteText(run + "/config.ini", same + "policy-updates-per-step = 3\n");
+  testing::WriteText(run + "/checkpoint.bin", "x");
+  auto r = RunM3po("sweep plan " + dir / "s.ini");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(Has(r.out, "finished 0, interrupted 1, not started 0, conflicts 0")) << r.out;
+
+  testing::WriteText(run + "/config.ini", same + "policy-updates-per-step = 4\nbatch-size = 0.5\n");
+  r = RunM3po("sweep plan " + dir / "s.ini");
+  EXPECT_TRUE(Has(r.out, "conflicts 1")) << r.out;
+  EXPECT_TRUE(Has(r.out, "has batch-size = 0.5 (the sweep: 256), policy-updates-per-step = 4 (the sweep: 3)")) << r.out;
+  r = RunM3po("sweep run " + dir / "s.ini" + " --backend local");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(Has(r.out, "conflict point-mass__m3po__fixed-1__seed0")) << r.out;
+  EXPECT_EQ(m3po::testing::ReadFile(run + "/checkpoint.bin"), "x");  // Not touched.
+}
+
+// A folder whose run.lock a trainer holds (here: this test) is running
+// elsewhere: `plan` says so, `run` leaves it and exits 1 (it is not finished),
+// and once the lock is let go the same command runs it.
+TEST(SweepCliTest, ARunningFolderIsLeftToItsTrainer) {
+  TempDir dir;
+  testing::WriteText(dir / "s.ini", testing::SmallSweep("0", 2));
+  const std::string run = dir / "runs/point-mass__m3po__fixed-1__seed0";
+  std::filesystem::create_directories(run);
+  {
+    common::FileLock lock(run + "/run.lock");
+    auto r = RunM3po("sweep plan " + dir / "s.ini" + Fake());
+    EXPECT_TRUE(Has(r.out, "   0  running     point-mass__m3po__fixed-1__seed0  (a trainer is running in it now (process " +
+                               std::to_string(::getpid()) + "); left to it)"))
+        << r.out;
+    EXPECT_TRUE(Has(r.out, "conflicts 0, running 1")) << r.out;
+    r = RunM3po("sweep run " + dir / "s.ini" + " --backend local" + Fake());
+    EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+    EXPECT_TRUE(Has(r.out, "running  point-mass__m3po__fixed-1__seed0")) << r.out;
+    EXPECT_TRUE(Has(r.out, "1 finished now, 0 already finished, 0 failed, 0 conflicts, 1 running elsewhere")) << r.out;
+    r = RunM3po("sweep run " + dir / "s.ini" + " --backend slurm --dry-run" + Fake());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(Has(r.out, "(not submitted)")) << r.out;
+    EXPECT_TRUE(Has(r.out, "all 2 runs of small are finished or running; nothing to submit")) << r.out;
+  }
+  const auto r = RunM3po("sweep run " + dir / "s.ini" + " --backend local" + Fake());
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_TRUE(Has(r.out, "done: 1 finished now, 1 already finished")) << r.out;
+}
+
+// Every committed sweep file plans (its settings validate), and resolves to
+// the settings of the runs committed from it under results/ (results/NAME from
+// sweeps/NAME.ini, or results/NAME-COMMIT from sweeps/NAME.ini run by that
+// build), so that running a committed sweep again gives the committed runs.
+TEST(SweepCliTest, EveryCommittedSweepPlansAndMatchesItsCommittedResults) {
+  namespace fs = std::filesystem;
+  const fs::path source(M3PO_SOURCE_DIR);
+  TempDir dir;
+  int sweeps = 0;
+  for (const auto& e : fs::directory_iterator(source / "sweeps")) {
+    if (e.path().extension() != ".ini") continue;
+    ++sweeps;
+    const auto r = RunM3po("sweep plan " + e.path().string() + " --root " + dir / "empty");
+    EXPECT_EQ(r.exit_code, 0) << e.path() << ": " << r.err;
+  }
+  EXPECT_GT(sweeps, 20);
+  int results = 0;
+  for (const auto& e : fs::directory_iterator(source / "results")) {
+    if (!e.is_directory()) continue;
+    std::string name = e.path().filename().string();
+    fs::path sweep = source / "sweeps" / (name + ".ini");
+    if (!fs::exists(sweep) && name.size() > 8 && name[name.size() - 8] == '-') {
+      sweep = source / "sweeps" / (name.substr(0, name.size() - 8) + ".ini");
+    }
+    ASSERT_TRUE(fs::exists(sweep)) << "results/" << name << " has no sweep file in sweeps/";
+    ++results;
+    const auto r = RunM3po("sweep plan " + sweep.string() + " --root " + e.path().string());
+    EXPECT_EQ(r.exit_code, 0) << sweep << ": " << r.err;
+    EXPECT_TRUE(Has(r.out, ", conflicts 0,")) << sweep << " against results/" << name << ":\n" << r.out;
+  }
+  EXPECT_GT(results, 20);
 }
 
 // A sweep stopped by SIGTERM stops its trainers, exits 130, and the same
