@@ -1,6 +1,6 @@
-# Drawn by m3po plot. Redraw with `gnuplot q1-return-halfcheetah-fwd-bwd-partial.gp` in this folder.
-if (!exists("datafile")) datafile = 'q1-return-halfcheetah-fwd-bwd-partial.csv'
-if (!exists("outfile")) outfile = 'q1-return-halfcheetah-fwd-bwd-partial.png'
+# Drawn by m3po plot. Redraw with `gnuplot q1-return-halfcheetah-fwd-bwd-seed0.gp` in this folder.
+if (!exists("datafile")) datafile = 'q1-return-halfcheetah-fwd-bwd-seed0.csv'
+if (!exists("outfile")) outfile = 'q1-return-halfcheetah-fwd-bwd-seed0.png'
 set terminal pngcairo size 900,500 enhanced font 'sans,10'
 set output outfile
 set datafile separator comma
