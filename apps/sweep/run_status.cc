@@ -22,6 +22,27 @@ std::string Trim(const std::string& s) {
 }
 
 
+// Fills st's rows, last_epoch and last_samples from dir's progress.csv and
+// returns them as one phrase; *note gets why an unreadable file was not read.
+std::string ReadProgress(const fs::path& dir, RunStatus* st, std::string* note) {
+  if (fs::exists(dir / kProgressFile)) {
+    try {
+      const common::CsvTable t = common::ReadCsv((dir / kProgressFile).string());
+      st->rows = static_cast<long>(t.rows.size());
+      if (!t.rows.empty()) {
+        const int last = static_cast<int>(t.rows.size()) - 1;
+        st->last_epoch = static_cast<long>(t.Number(last, t.Column("epoch")));
+        st->last_samples = static_cast<long>(t.Number(last, t.Column("samples")));
+      }
+    } catch (const std::exception& e) {
+      *note = std::string(" (progress.csv unreadable: ") + e.what() + ")";
+    }
+  }
+  return st->rows > 0 ? "progress.csv: " + std::to_string(st->rows) + " rows, last at epoch " +
+                            std::to_string(st->last_epoch) + ", samples " + std::to_string(st->last_samples)
+                      : "no progress rows yet";
+}
+
 }  // namespace
 
 std::string ToString(RunState state) {
@@ -50,9 +71,11 @@ RunStatus InspectRun(const Run& run, int epochs) {
   const fs::path dir(run.dir);
   if (const long holder = common::FileLock::Holder((dir / kLockFile).string()); holder != 0) {
     st.state = RunState::kRunning;
+    std::string note;
+    const std::string rows = ReadProgress(dir, &st, &note);
     st.detail = "a trainer is running in it now (" +
                 (holder > 0 ? "process " + std::to_string(holder) : std::string("process id not yet written")) +
-                "); left to it";
+                "); left to it; " + rows + note;
     return st;
   }
   if (fs::exists(dir / kFailedFile)) st.failure = Trim(common::ReadFile((dir / kFailedFile).string()));
@@ -107,23 +130,7 @@ RunStatus InspectRun(const Run& run, int epochs) {
   }
 
   std::string progress_note;
-  if (fs::exists(dir / kProgressFile)) {
-    try {
-      const common::CsvTable t = common::ReadCsv((dir / kProgressFile).string());
-      st.rows = static_cast<long>(t.rows.size());
-      if (!t.rows.empty()) {
-        const int last = static_cast<int>(t.rows.size()) - 1;
-        st.last_epoch = static_cast<long>(t.Number(last, t.Column("epoch")));
-        st.last_samples = static_cast<long>(t.Number(last, t.Column("samples")));
-      }
-    } catch (const std::exception& e) {
-      progress_note = std::string(" (progress.csv unreadable: ") + e.what() + ")";
-    }
-  }
-  const std::string rows = st.rows > 0 ? "progress.csv: " + std::to_string(st.rows) + " rows, last at epoch " +
-                                             std::to_string(st.last_epoch) + ", samples " +
-                                             std::to_string(st.last_samples)
-                                       : "no progress rows yet";
+  const std::string rows = ReadProgress(dir, &st, &progress_note);
 
   if (fs::exists(dir / kDoneFile)) {
     st.state = RunState::kFinished;

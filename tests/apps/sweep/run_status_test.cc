@@ -6,6 +6,7 @@
 
 #include "sweep_test_util.h"
 #include "common/file_io.h"
+#include "common/file_lock.h"
 
 namespace m3po::sweep {
 namespace {
@@ -139,6 +140,21 @@ TEST(RunStatusTest, ManyDifferencesAreSummarised) {
   EXPECT_EQ(st.state, RunState::kConflict);
   EXPECT_NE(st.detail.find("a = 2 (the sweep: 1), b = 2 (the sweep: 1), c = 2 (the sweep: 1) and 2 more"),
             std::string::npos)
+      << st.detail;
+}
+
+// A folder whose run.lock is held is running, whatever else it holds (here a
+// config.ini of another budget), and its detail says how far it has got.
+TEST(RunStatusTest, AHeldLockIsRunningWithItsProgress) {
+  TempDir dir;
+  const sweep::Run r = MakeRun(dir);
+  WriteCheckpointedRun(r, Rows(2));
+  EXPECT_EQ(InspectRun(r, 3).state, RunState::kInterrupted);
+  common::FileLock lock(r.dir + "/run.lock");
+  const RunStatus st = InspectRun(r, 5);
+  EXPECT_EQ(st.state, RunState::kRunning);
+  EXPECT_EQ(st.rows, 2);
+  EXPECT_NE(st.detail.find("left to it; progress.csv: 2 rows, last at epoch 1, samples 200"), std::string::npos)
       << st.detail;
 }
 

@@ -200,7 +200,7 @@ TEST(SweepCliTest, ARunningFolderIsLeftToItsTrainer) {
     common::FileLock lock(run + "/run.lock");
     auto r = RunM3po("sweep plan " + dir / "s.ini" + Fake());
     EXPECT_TRUE(Has(r.out, "   0  running     point-mass__m3po__fixed-1__seed0  (a trainer is running in it now (process " +
-                               std::to_string(::getpid()) + "); left to it)"))
+                               std::to_string(::getpid()) + "); left to it; no progress rows yet)"))
         << r.out;
     EXPECT_TRUE(Has(r.out, "conflicts 0, running 1")) << r.out;
     r = RunM3po("sweep run " + dir / "s.ini" + " --backend local" + Fake());
