@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <stdexcept>
+#include <system_error>
 
 namespace m3po::agent {
 namespace {
@@ -37,7 +38,7 @@ void CheckFreshRunDirectory(const std::string& dir) {
   }
 }
 
-std::unique_ptr<common::FileLock> LockRunDirectory(const std::string& dir, bool resuming) {
+std::unique_ptr<common::FileLock> LockRunDirectory(const std::string& dir, bool resuming, std::string* unguarded) {
   if (!resuming) {
     CheckFreshRunDirectory(dir);
     std::filesystem::create_directories(dir);
@@ -45,6 +46,9 @@ std::unique_ptr<common::FileLock> LockRunDirectory(const std::string& dir, bool 
   std::unique_ptr<common::FileLock> lock;
   try {
     lock = std::make_unique<common::FileLock>(dir + "/run.lock");
+  } catch (const std::system_error& e) {
+    *unguarded = e.what();
+    return nullptr;
   } catch (const std::runtime_error& e) {
     throw std::runtime_error("run directory " + dir + " is in use by another trainer (" + e.what() +
                              "); wait for it to end or stop it");

@@ -19,7 +19,9 @@ void CheckFreshRunDirectory(const std::string& dir);
 // dir with CheckFreshRunDirectory and creates it; a resumed one must exist.
 // Throws std::runtime_error naming dir and the holder's process id when
 // another trainer is running there (a second `sweep run` on the same output
-// root, two sweeps sharing one, a Slurm task submitted twice).
-std::unique_ptr<common::FileLock> LockRunDirectory(const std::string& dir, bool resuming);
+// root, two sweeps sharing one, a Slurm task submitted twice). Where the lock
+// cannot be taken at all (a cluster filesystem without locks) the run goes on
+// unguarded: returns null and says why in *unguarded.
+std::unique_ptr<common::FileLock> LockRunDirectory(const std::string& dir, bool resuming, std::string* unguarded);
 
 }  // namespace m3po::agent

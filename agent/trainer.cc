@@ -52,7 +52,7 @@ Trainer::Trainer(const TrainerSettings& settings, const std::string& out_dir) : 
 Trainer::Trainer(const TrainerSettings& settings, const std::string& out_dir, bool resuming)
     : settings_((settings.Validate(), settings)),
       dir_(out_dir),
-      lock_(LockRunDirectory(dir_, resuming)),  // Before anything is built or written.
+      lock_(LockRunDirectory(dir_, resuming, &unguarded_)),  // Before anything is built or written.
       schedule_(KSchedule::Parse(settings.k_schedule)),
       env_(envs::MakeEnv(settings.env)),
       // Without a context encoder or meta-model nothing reads the history: one-step windows.
@@ -133,6 +133,7 @@ void Trainer::StartEpisode() {
 
 void Trainer::Run(std::ostream* status, int max_epochs) {
   session_start_ = std::chrono::steady_clock::now();
+  if (!lock_) Event("not guarded by run.lock (" + unguarded_ + "): keep other trainers out of this folder");
   for (int done = 0; epoch_ < settings_.epochs && (max_epochs < 0 || done < max_epochs); ++done) RunEpoch(status);
 }
 

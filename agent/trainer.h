@@ -117,6 +117,7 @@ class Trainer {
 
   TrainerSettings settings_;
   std::string dir_;
+  std::string unguarded_;                   // Why lock_ could not be taken, or "".
   std::unique_ptr<common::FileLock> lock_;  // dir_/run.lock: the only trainer in dir_ (LockRunDirectory).
   KSchedule schedule_;
   std::unique_ptr<envs::Env> env_;

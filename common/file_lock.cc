@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
+#include <system_error>
 #include <thread>
 
 namespace m3po::common {
@@ -28,7 +29,7 @@ long ReadHolder(int fd) {
 
 FileLock::FileLock(const std::string& path) {
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw std::runtime_error("cannot open lock file " + path + ": " + std::strerror(errno));
+  if (fd_ < 0) throw std::system_error(errno, std::generic_category(), "cannot open lock file " + path);
   // Holder() probes with a shared lock for a moment, and a holder writes its
   // id right after locking: a busy lock without an id is retried for a while.
   int err = 0;
@@ -42,7 +43,7 @@ FileLock::FileLock(const std::string& path) {
   if (err != 0) {
     ::close(fd_);
     fd_ = -1;
-    if (err != EWOULDBLOCK) throw std::runtime_error("cannot lock " + path + ": " + std::strerror(err));
+    if (err != EWOULDBLOCK) throw std::system_error(err, std::generic_category(), "cannot lock " + path);
     throw std::runtime_error(path + " is locked by " +
                              (holder > 0 ? "process " + std::to_string(holder) : std::string("another process")));
   }
@@ -51,7 +52,7 @@ FileLock::FileLock(const std::string& path) {
     const int write_err = errno;
     ::close(fd_);
     fd_ = -1;
-    throw std::runtime_error("cannot write lock file " + path + ": " + std::strerror(write_err));
+    throw std::system_error(write_err, std::generic_category(), "cannot write lock file " + path);
   }
 }
 
@@ -70,9 +71,9 @@ long FileLock::Holder(const std::string& path) {
   long holder = 0;
   if (::flock(fd, LOCK_SH | LOCK_NB) == 0) {
     ::flock(fd, LOCK_UN);
-  } else {
+  } else if (errno == EWOULDBLOCK) {
     holder = ReadHolder(fd);
-  }
+  }  // Any other error: a filesystem without locks, where no trainer can hold one either.
   ::close(fd);
   return holder;
 }

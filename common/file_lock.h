@@ -15,14 +15,17 @@ class FileLock {
  public:
   // Creates path if missing and locks it, writing this process's id into it.
   // Throws std::runtime_error naming path (and the holder's process id when
-  // known) when another process, or another FileLock here, holds it.
+  // known) when another process, or another FileLock here, holds it, and
+  // std::system_error (a std::runtime_error too) naming path when the file
+  // cannot be opened, locked or written (a filesystem without locks, say).
   explicit FileLock(const std::string& path);
   ~FileLock();
   FileLock(const FileLock&) = delete;
   FileLock& operator=(const FileLock&) = delete;
 
   // The process id written by the holder of path's lock: 0 when nobody holds it
-  // (or path does not exist), -1 when it is held but no id has been written yet.
+  // (or path does not exist, or its filesystem has no locks), -1 when it is held
+  // but no id has been written yet.
   static long Holder(const std::string& path);
 
  private:

@@ -218,6 +218,21 @@ TEST(TrainerTest, ASecondTrainerInTheSameFolderIsRefusedWhileTheFirstRuns) {
   EXPECT_EQ(resumed->epoch(), 1);
 }
 
+// Where run.lock cannot be taken at all (here it is a folder; on a cluster, a
+// filesystem without locks) the run goes on and events.log says it is unguarded.
+TEST(TrainerTest, ARunWhoseLockCannotBeTakenTrainsAndSaysSo) {
+  TrainerSettings s = Tiny("pearl");
+  s.epochs = 1;
+  const std::string d = TempDir("unlockable");
+  std::filesystem::create_directories(d + "/run.lock");
+  Trainer t(s, d);
+  t.Run(nullptr);
+  EXPECT_EQ(t.epoch(), 1);
+  const std::string events = m3po::testing::ReadFile(d + "/events.log");
+  EXPECT_NE(events.find("not guarded by run.lock (cannot open lock file " + d + "/run.lock"), std::string::npos)
+      << events;
+}
+
 TEST(TrainerTest, CorruptCheckpointIsAnErrorNamingTheFile) {
   TrainerSettings s = Tiny("pearl");
   s.epochs = 1;

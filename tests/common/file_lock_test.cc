@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 #include <thread>
 
 #include "support/error_of.h"
@@ -61,9 +62,16 @@ TEST(FileLockTest, AKilledHolderLeavesNoStaleLock) {
   EXPECT_EQ(FileLock::Holder(path), ::getpid());
 }
 
-TEST(FileLockTest, AnUnwritableFolderIsNamed) {
-  const std::string err = ErrorOf<std::runtime_error>([] { FileLock lock("/nonexistent/dir/run.lock"); });
+// A file that cannot be opened or locked is a std::system_error naming it,
+// which callers tell apart from a lock another process holds.
+TEST(FileLockTest, AFileThatCannotBeLockedIsASystemErrorNamingIt) {
+  const std::string err = ErrorOf<std::system_error>([] { FileLock lock("/nonexistent/dir/run.lock"); });
   EXPECT_NE(err.find("cannot open lock file /nonexistent/dir/run.lock"), std::string::npos) << err;
+  TempDir dir;
+  std::filesystem::create_directories(dir.path() + "/run.lock");
+  EXPECT_NE(ErrorOf<std::system_error>([&] { FileLock lock(dir.path() + "/run.lock"); }).find("cannot open lock file"),
+            std::string::npos);
+  EXPECT_EQ(FileLock::Holder(dir.path() + "/run.lock"), 0);
 }
 
 }  // namespace
