@@ -221,25 +221,15 @@ int RunRun(const Args& args) {
     return Summarise(sw::RunLocal(l.sweep, l.runs, s, std::cout));
   }
   if (!vm["jobs"].defaulted()) throw std::invalid_argument("--jobs is for --backend local (Slurm: [slurm] max_parallel)");
-  std::vector<int> todo;
-  int conflicts = 0;
-  int running = 0;
-  for (const sw::Run& r : l.runs) {
-    const sw::RunStatus st = sw::InspectRun(r, l.sweep.epochs);
-    if (st.state == sw::RunState::kConflict) {
-      std::cerr << "conflict " << r.name << ": " << st.detail << "\n";
-      ++conflicts;
-    } else if (st.state == sw::RunState::kRunning) {
-      std::cout << "running  " << r.name << ": " << st.detail << " (not submitted)\n";
-      ++running;
-    } else if (st.state != sw::RunState::kFinished) {
-      todo.push_back(r.index);
-    }
+  const sw::Triage triage = sw::TriageRuns(l.runs, l.sweep.epochs, std::cout);
+  if (triage.conflicts) {
+    throw std::runtime_error(std::to_string(triage.conflicts) + " run folder(s) conflict with " + l.sweep_path);
   }
-  if (conflicts) throw std::runtime_error(std::to_string(conflicts) + " run folder(s) conflict with " + l.sweep_path);
+  std::vector<int> todo;
+  for (const sw::Triage::ToRun& t : triage.todo) todo.push_back(t.run->index);
   if (todo.empty()) {
     std::cout << "all " << l.runs.size() << " runs of " << l.sweep.name << " are finished"
-              << (running ? " or running" : "") << "; nothing to submit\n";
+              << (triage.running ? " or running" : "") << "; nothing to submit\n";
     return 0;
   }
   sw::SlurmScriptInputs in;
@@ -249,8 +239,8 @@ int RunRun(const Args& args) {
   if (vm.count("trainer")) in.trainer = l.trainer;
   const std::string script = sw::WriteSlurmScript(l.sweep, sw::SlurmScript(l.sweep, l.runs, todo, in));
   std::cout << "wrote " << script << " (" << todo.size() << " array tasks of " << l.runs.size() << " runs; "
-            << l.runs.size() - todo.size() - running << " finished"
-            << (running ? ", " + std::to_string(running) + " running" : "") << ")\n";
+            << triage.finished << " finished"
+            << (triage.running ? ", " + std::to_string(triage.running) + " running" : "") << ")\n";
   if (vm["dry-run"].as<bool>()) {
     std::cout << "dry run: not submitted; submit with: sbatch " << sw::ShellQuote(script) << "\n";
     return 0;

@@ -124,23 +124,12 @@ LocalReport RunLocal(const SweepFile& sweep, const std::vector<Run>& runs, const
   if (::access(settings.trainer.c_str(), X_OK) != 0) {
     throw std::runtime_error("trainer '" + settings.trainer + "' is not an executable file");
   }
+  const Triage triage = TriageRuns(runs, sweep.epochs, log);
   LocalReport report;
-  std::deque<std::pair<const Run*, bool>> todo;  // (run, resume)
-  for (const Run& r : runs) {
-    const RunStatus st = InspectRun(r, sweep.epochs);
-    if (st.state == RunState::kFinished) {
-      ++report.skipped;
-      log << "skip     " << r.name << " (finished)\n";
-    } else if (st.state == RunState::kConflict) {
-      ++report.conflicts;
-      log << "conflict " << r.name << ": " << st.detail << "\n";
-    } else if (st.state == RunState::kRunning) {
-      ++report.running;
-      log << "running  " << r.name << ": " << st.detail << "\n";
-    } else {
-      todo.emplace_back(&r, st.state == RunState::kInterrupted);
-    }
-  }
+  report.skipped = triage.finished;
+  report.conflicts = triage.conflicts;
+  report.running = triage.running;
+  std::deque<Triage::ToRun> todo(triage.todo.begin(), triage.todo.end());
   const int total = static_cast<int>(todo.size());
   log << "sweep " << sweep.name << ": " << runs.size() << " runs, " << report.skipped << " finished, " << total
       << " to run, " << settings.jobs << " at a time\n"

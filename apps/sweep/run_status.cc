@@ -147,4 +147,30 @@ RunStatus InspectRun(const Run& run, int epochs) {
   return st;
 }
 
+Triage TriageRuns(const std::vector<Run>& runs, int epochs, std::ostream& log) {
+  Triage t;
+  for (const Run& r : runs) {
+    const RunStatus st = InspectRun(r, epochs);
+    switch (st.state) {
+      case RunState::kFinished:
+        ++t.finished;
+        log << "skip     " << r.name << " (finished)\n";
+        break;
+      case RunState::kConflict:
+        ++t.conflicts;
+        log << "conflict " << r.name << ": " << st.detail << "\n";
+        break;
+      case RunState::kRunning:
+        ++t.running;
+        log << "running  " << r.name << ": " << st.detail << "\n";
+        break;
+      case RunState::kNotStarted:
+      case RunState::kInterrupted:
+        t.todo.push_back({&r, st.state == RunState::kInterrupted});
+        break;
+    }
+  }
+  return t;
+}
+
 }  // namespace m3po::sweep

@@ -3,7 +3,9 @@
 #pragma once
 
 #include <map>
+#include <ostream>
 #include <string>
+#include <vector>
 
 #include "apps/sweep/grid.h"
 
@@ -61,5 +63,21 @@ inline constexpr const char* kResultNeutralSettings[] = {"threads"};
 // this run, so it is neither skipped nor resumed. Keys only one side has (a
 // setting added or removed between builds) are not compared.
 RunStatus InspectRun(const Run& run, int epochs);
+
+// A sweep's runs sorted by InspectRun, for the backends that start them.
+struct Triage {
+  struct ToRun {
+    const Run* run;
+    bool resume;  // Interrupted: `m3po train --resume DIR`.
+  };
+  std::vector<ToRun> todo;  // Not started or interrupted, in the sweep's order.
+  int finished = 0;
+  int conflicts = 0;
+  int running = 0;
+};
+
+// Inspects every run and writes one line to log for each it will not start:
+// "skip     NAME (finished)", "conflict NAME: DETAIL", "running  NAME: DETAIL".
+Triage TriageRuns(const std::vector<Run>& runs, int epochs, std::ostream& log);
 
 }  // namespace m3po::sweep

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <sstream>
+#include <vector>
 
 #include "sweep_test_util.h"
 #include "common/file_io.h"
@@ -156,6 +158,38 @@ TEST(RunStatusTest, AHeldLockIsRunningWithItsProgress) {
   EXPECT_EQ(st.rows, 2);
   EXPECT_NE(st.detail.find("left to it; progress.csv: 2 rows, last at epoch 1, samples 200"), std::string::npos)
       << st.detail;
+}
+
+// One run in each state: the two to start come back in the sweep's order
+// (the interrupted one to resume), the three left each get their line.
+TEST(RunStatusTest, TriageSortsTheRunsAndNamesTheOnesItLeaves) {
+  TempDir dir;
+  std::vector<sweep::Run> runs(5, MakeRun(dir));
+  const char* names[] = {"done", "fresh", "conflict", "held", "interrupted"};
+  for (int i = 0; i < 5; ++i) {
+    runs[i].name = names[i];
+    runs[i].index = i;
+    runs[i].dir = dir / names[i];
+  }
+  WriteCheckpointedRun(runs[0], Rows(3));
+  WriteText(runs[2].dir + "/config.ini", Config(5));
+  WriteCheckpointedRun(runs[3], Rows(1));
+  common::FileLock lock(runs[3].dir + "/run.lock");
+  WriteCheckpointedRun(runs[4], Rows(1));
+  std::ostringstream log;
+  const Triage t = TriageRuns(runs, 3, log);
+  EXPECT_EQ(t.finished, 1);
+  EXPECT_EQ(t.conflicts, 1);
+  EXPECT_EQ(t.running, 1);
+  ASSERT_EQ(t.todo.size(), 2u);
+  EXPECT_EQ(t.todo[0].run->name, "fresh");
+  EXPECT_FALSE(t.todo[0].resume);
+  EXPECT_EQ(t.todo[1].run->name, "interrupted");
+  EXPECT_TRUE(t.todo[1].resume);
+  EXPECT_EQ(log.str(),
+            "skip     done (finished)\n"
+            "conflict conflict: " + InspectRun(runs[2], 3).detail + "\n"
+            "running  held: " + InspectRun(runs[3], 3).detail + "\n");
 }
 
 TEST(RunStatusTest, UnreadableProgressIsNotFinished) {

@@ -151,6 +151,8 @@ TEST(SweepCliTest, SlurmDryRunWritesTheScriptForUnfinishedRuns) {
   const auto r2 = RunM3po("sweep run " + dir / "s.ini" + " --backend slurm --dry-run" + Fake());
   ASSERT_EQ(r2.exit_code, 0) << r2.err;
   EXPECT_TRUE(Has(m3po::testing::ReadFile(dir / "runs/small.sbatch"), "#SBATCH --array=1-3\n"));
+  EXPECT_TRUE(Has(r2.out, "skip     point-mass__m3po__fixed-1__seed0 (finished)")) << r2.out;
+  EXPECT_TRUE(Has(r2.out, "(3 array tasks of 4 runs; 1 finished)")) << r2.out;
   const auto r3 = RunM3po("sweep run " + dir / "s.ini" + " --backend slurm --sbatch /nonexistent/sbatch" + Fake());
   EXPECT_EQ(r3.exit_code, 1);
   EXPECT_TRUE(Has(r3.err, "/nonexistent/sbatch")) << r3.err;
@@ -185,6 +187,11 @@ TEST(SweepCliTest, RunFolderWithOtherSettingsConflicts) {
   r = RunM3po("sweep run " + dir / "s.ini" + " --backend local");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_TRUE(Has(r.out, "conflict point-mass__m3po__fixed-1__seed0")) << r.out;
+  r = RunM3po("sweep run " + dir / "s.ini" + " --backend slurm --dry-run");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(Has(r.out, "conflict point-mass__m3po__fixed-1__seed0: ")) << r.out;
+  EXPECT_TRUE(Has(r.err, "1 run folder(s) conflict with " + dir / "s.ini")) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "runs/s.sbatch"));
   EXPECT_EQ(m3po::testing::ReadFile(run + "/checkpoint.bin"), "x");  // Not touched.
 }
 
@@ -209,7 +216,7 @@ TEST(SweepCliTest, ARunningFolderIsLeftToItsTrainer) {
     EXPECT_TRUE(Has(r.out, "1 finished now, 0 already finished, 0 failed, 0 conflicts, 1 running elsewhere")) << r.out;
     r = RunM3po("sweep run " + dir / "s.ini" + " --backend slurm --dry-run" + Fake());
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_TRUE(Has(r.out, "(not submitted)")) << r.out;
+    EXPECT_TRUE(Has(r.out, "running  point-mass__m3po__fixed-1__seed0")) << r.out;
     EXPECT_TRUE(Has(r.out, "all 2 runs of small are finished or running; nothing to submit")) << r.out;
   }
   const auto r = RunM3po("sweep run " + dir / "s.ini" + " --backend local" + Fake());
