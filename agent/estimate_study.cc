@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "common/number_format.h"
+#include "estimators/action_cells.h"
 #include "estimators/ensemble_error.h"
 #include "estimators/uniform_policy.h"
 
@@ -62,16 +63,20 @@ std::vector<StudyRow> MeasureStudy(const std::vector<double>& resolutions, const
         rows.push_back(std::move(r));
       }
     }
-    if (s > estimators::UniformPreTanhLaw::kMaxResolution) continue;
-    StudyRow r;
-    r.resolution = s;
-    r.units = StudyRow::Units::kPreTanh;
-    if (!in.heads.empty()) {
-      estimators::PolicyShiftSettings setting = in.policy_shift;
-      setting.resolution = s;
-      r.policy_shift = PolicyShiftOf(in.heads, setting, rng);
+    for (StudyRow::Units units : {StudyRow::Units::kPreTanh, StudyRow::Units::kActionCell}) {
+      const bool cells = units == StudyRow::Units::kActionCell;
+      if (s > (cells ? estimators::ActionCells::kMaxWidth : estimators::UniformPreTanhLaw::kMaxResolution)) continue;
+      StudyRow r;
+      r.resolution = s;
+      r.units = units;
+      if (!in.heads.empty()) {
+        estimators::PolicyShiftSettings setting = in.policy_shift;
+        setting.resolution = cells ? 0.0 : s;
+        setting.action_cell = cells ? s : 0.0;
+        r.policy_shift = PolicyShiftOf(in.heads, setting, rng);
+      }
+      rows.push_back(std::move(r));
     }
-    rows.push_back(std::move(r));
   }
   return rows;
 }
@@ -83,6 +88,7 @@ const char* UnitsName(StudyRow::Units u) {
     case StudyRow::Units::kTarget: return "target";
     case StudyRow::Units::kPerStd: return "std";
     case StudyRow::Units::kPreTanh: return "pre-tanh";
+    case StudyRow::Units::kActionCell: return "action-cell";
   }
   return "?";
 }

@@ -63,11 +63,13 @@ PolicyShiftValues PolicyShiftOf(const PolicyHeads& heads, const estimators::Poli
 // One setting's estimates at one epoch; nan where the run measured nothing
 // (no fresh rows, no hold-out rows, no policy heads), by_depth empty without
 // a depth probe. A row holds the model errors (units target or std) or eps_pi
-// (units pre-tanh, aggregation joint), the other columns nan.
+// (units pre-tanh or action-cell, aggregation joint), the other columns nan.
 struct StudyRow {
-  enum class Units { kTarget, kPerStd, kPreTanh };
+  enum class Units { kTarget, kPerStd, kPreTanh, kActionCell };
   double resolution = 0;
-  Units units = Units::kTarget;  // s in target units, s x each output's std over D_env, or pre-tanh actions.
+  // s in target units, s x each output's std over D_env, pre-tanh jitter, or
+  // the width of action cells (estimators/action_cells.h).
+  Units units = Units::kTarget;
   bool per_dim = false;          // The per-dim upper bound, else the joint Monte Carlo TV.
   double eps_m = kNotMeasured;
   double eps_m_std_error = kNotMeasured;
@@ -105,7 +107,9 @@ struct StudyInputs {
 // For every resolution, the model errors for each units (target, per std) and
 // aggregation (joint, per-dim), in that nesting order, then eps_pi at s in
 // pre-tanh units when s <= UniformPreTanhLaw::kMaxResolution (beyond, every
-// pair of policies is alike): 5 rows per resolution (4 above 10).
+// pair of policies is alike), then eps_pi in action cells of width s when
+// s <= ActionCells::kMaxWidth (one cell): 6 rows per resolution up to 2, 5 up
+// to 10, 4 above.
 std::vector<StudyRow> MeasureStudy(const std::vector<double>& resolutions, const StudyInputs& in, std::mt19937_64& rng);
 
 // DIR/estimates-study.csv (docs/logs.md, "The estimator study"): one line per

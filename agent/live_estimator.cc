@@ -68,6 +68,7 @@ EstimateSettings EstimateSettingsOf(const TrainerSettings& s) {
   es.pi_d = s.eps_pi_reference == "bc" ? EstimateSettings::PiD::kBehaviourCloning
                                        : EstimateSettings::PiD::kCollectors;
   es.policy_shift.resolution = s.eps_pi_resolution;
+  es.policy_shift.action_cell = s.eps_pi_cell;
   es.Validate();
   return es;
 }

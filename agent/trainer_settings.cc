@@ -11,6 +11,7 @@
 #include "common/ini.h"
 #include "common/number_format.h"
 #include "common/text.h"
+#include "estimators/action_cells.h"
 #include "estimators/uniform_policy.h"
 
 namespace m3po::agent {
@@ -242,6 +243,11 @@ void TrainerSettings::Validate() const {
     Range("eps_study", "empty for an algo without a model (" + algo + ": no model errors to study)", eps_study);
   }
   Within("eps_pi_resolution", eps_pi_resolution, 0.0, estimators::UniformPreTanhLaw::kMaxResolution);
+  Within("eps_pi_cell", eps_pi_cell, 0.0, estimators::ActionCells::kMaxWidth);
+  if (eps_pi_cell != 0.0 && eps_pi_resolution != 0.0) {
+    Range("eps_pi_cell", "0 when eps_pi_resolution is set (" + common::FormatNumber(eps_pi_resolution) + ")",
+          common::FormatNumber(eps_pi_cell));
+  }
   if (eps_pi_reference != "collectors" && eps_pi_reference != "bc") {
     Range("eps_pi_reference", "collectors or bc", eps_pi_reference);
   }

@@ -113,6 +113,9 @@ struct TrainerSettings {
                                         // DIR/estimates-study.csv (docs/estimators.md); empty: no study.
   double eps_pi_resolution = 0.0;       // s of eps_pi's TV, pre-tanh action units: both policies' actions jittered by
                                         // N(0, s^2) before tanh (estimators/policy_shift.h); 0: unsmoothed (Definition 2).
+  double eps_pi_cell = 0.0;             // Width of eps_pi's action cells, action units: both policies read by the cell
+                                        // of [-1, 1]^|A| their action falls in (estimators/action_cells.h); 0: off.
+                                        // At most one of eps_pi_resolution and eps_pi_cell is non-zero.
   std::string eps_pi_reference = "collectors";  // pi_D for eps_pi: the policies that collected each D_env step
                                         // (exact), or bc: one behaviour-cloned Gaussian on all of D_env (Figure 12).
 
@@ -189,6 +192,9 @@ void VisitSettings(TrainerSettings& s, Visitor&& v) {
   v("eps-pi-resolution", s.eps_pi_resolution,
     "resolution s of eps_pi's TV in pre-tanh action units (both policies jittered by N(0, s^2) before tanh), "
     "in [0, 10]; 0: unsmoothed (Definition 2)");
+  v("eps-pi-cell", s.eps_pi_cell,
+    "width of eps_pi's action cells in action units (both policies read by the cell, of ceil(2 / width) per "
+    "dimension on [-1, 1], their action falls in), in [0, 2]; 0: off; not with eps-pi-resolution");
   v("eps-pi-reference", s.eps_pi_reference,
     "pi_D of eps_pi: collectors (the policy that collected each D_env step) | bc (behaviour cloning, Figure 12)");
   v("l2a-hidden", s.l2a.model.hidden, "l2a: hidden widths of the MAML dynamics model, e.g. 128,128");

@@ -338,7 +338,7 @@ int RunStudy(const Args& args) {
       ("runs", po::value<std::vector<std::string>>()->multitoken()->required(),
        "run folders (each holds estimates-study.csv, docs/logs.md) or .csv files; runs are pooled (seeds)")
       ("metric", po::value<std::string>()->default_value("eps_m"), "eps_m | eps_m_prime | eps_pi")
-      ("units", po::value<std::string>(), "target | std (model errors; default std) | pre-tanh (eps_pi, its only units)")
+      ("units", po::value<std::string>(), "target | std (model errors; default std) | pre-tanh (eps_pi, its default) | action-cell (eps_pi)")
       ("aggregation", po::value<std::string>()->default_value("joint"), "joint | per-dim (model errors only)");
   desc.add(OutputOptions(900, 500));
   po::variables_map vm;

@@ -1,6 +1,7 @@
 # estimators: eps_m, eps_pi, eps_m', the slope, eps_r and per-depth model error
 # from plain matrices. Depends on Eigen only (docs/estimators.md).
 add_library(m3po_estimators
+  action_cells.cc
   depth_error.cc
   ensemble_error.cc
   gaussian.cc

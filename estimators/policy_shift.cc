@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "estimators/action_cells.h"
 #include "estimators/uniform_policy.h"
 
 namespace m3po::estimators {
@@ -33,6 +34,15 @@ void PolicyShiftSettings::Validate() const {
     throw std::invalid_argument(msg.str());
   }
   UniformPreTanhLaw::CheckResolution(resolution);
+  if (action_cell != 0.0) {
+    ActionCells cells(action_cell);  // Throws naming its range.
+    if (resolution != 0.0) {
+      std::ostringstream msg;
+      msg << "resolution and action_cell: give at most one, got resolution " << resolution << " and action_cell "
+          << action_cell;
+      throw std::invalid_argument(msg.str());
+    }
+  }
   if (mc_samples < 2) {
     throw std::invalid_argument("mc_samples must be an integer >= 2, got " +
                                 std::to_string(mc_samples));
@@ -60,7 +70,10 @@ PolicyShiftEstimate EstimatePolicyShiftToCollectors(const MatrixRef& mean_pi, co
   const Eigen::Index n = mean_pi.rows();
   Eigen::VectorXd kl(n), lower(n), upper(n), tv(n), se(n);
   const double s = settings.resolution;
-  if (!gauss.empty()) {
+  if (settings.action_cell != 0.0) {
+    CellShiftRows(mean_pi, log_std_pi, mean_c, log_std_c, uniform, ActionCells(settings.action_cell),
+                  settings.mc_samples, rng, kl, tv, se, lower, upper);
+  } else if (!gauss.empty()) {
     const Eigen::MatrixXd mp = Rows(mean_pi, gauss), lp = Jittered(Rows(log_std_pi, gauss), s);
     const Eigen::MatrixXd mc = Rows(mean_c, gauss), lc = Jittered(Rows(log_std_c, gauss), s);
     const Eigen::Index g = mp.rows();
@@ -74,7 +87,7 @@ PolicyShiftEstimate EstimatePolicyShiftToCollectors(const MatrixRef& mean_pi, co
       kl(r) = a(i), lower(r) = b(i), upper(r) = c(i), tv(r) = d(i), se(r) = e(i);
     }
   }
-  if (!unif.empty()) {
+  if (settings.action_cell == 0.0 && !unif.empty()) {
     const UniformPreTanhLaw law(s);
     const Eigen::MatrixXd mp = Rows(mean_pi, unif), lp = Jittered(Rows(log_std_pi, unif), s);
     const Eigen::Index u = mp.rows();

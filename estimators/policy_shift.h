@@ -23,6 +23,12 @@ struct PolicyShiftSettings {
   // A Gaussian head N(mu, sigma^2) becomes N(mu, sigma^2 + s^2) exactly; the
   // uniform policy becomes UniformPreTanhLaw(s). In [0, UniformPreTanhLaw::kMaxResolution].
   double resolution = 0.0;
+  // Width of the action cells (estimators/action_cells.h), in action units: both
+  // policies seen through the cell their action falls in, ceil(2 / width) equal
+  // cells per dimension on [-1, 1] (again a post-processing: never above the
+  // unsmoothed TV). 0: off. In [0, ActionCells::kMaxWidth]; at most one of
+  // resolution and action_cell is non-zero.
+  double action_cell = 0.0;
 
   // Throws std::invalid_argument naming the parameter and its range.
   void Validate() const;
@@ -57,7 +63,8 @@ PolicyShiftEstimate EstimatePolicyShift(const MatrixRef& mean_pi, const MatrixRe
 // rows of mean_c and log_std_c with uniform(i) set are not read. On uniform rows
 // kl is KlUniformRows, tv is TvUniformMonteCarloRows, tv_lower is the trivial 0
 // and tv_upper the Pinsker / Bretagnolle-Huber bound on that kl. With a
-// resolution s > 0 every quantity is that of the jittered laws. With no
+// resolution s > 0 every quantity is that of the jittered laws; with an
+// action_cell width, that of the cell laws, from CellShiftRows on every row. With no
 // uniform row it is EstimatePolicyShift (the same draws from rng). Why the mean
 // bounds the shift to D_env's mixture from above: docs/estimators.md.
 PolicyShiftEstimate EstimatePolicyShiftToCollectors(const MatrixRef& mean_pi, const MatrixRef& log_std_pi,

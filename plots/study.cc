@@ -42,7 +42,9 @@ std::string ToString(StudyMetric m) { return ColumnsOf(m).first; }
 
 void StudySelection::Validate() const {
   if (metric == StudyMetric::kEpsPi) {
-    if (units != "pre-tanh") throw std::invalid_argument("--units must be pre-tanh for eps_pi, got '" + units + "'");
+    if (units != "pre-tanh" && units != "action-cell") {
+      throw std::invalid_argument("--units must be pre-tanh or action-cell for eps_pi, got '" + units + "'");
+    }
     if (aggregation != "joint") {
       throw std::invalid_argument("--aggregation must be joint for eps_pi, got '" + aggregation + "'");
     }

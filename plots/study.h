@@ -20,7 +20,7 @@ enum class StudyMetric { kEpsM, kEpsMPrime, kEpsPi };
 StudyMetric ParseStudyMetric(const std::string& text);
 std::string ToString(StudyMetric metric);
 
-// Which rows: units target | std | pre-tanh (eps_pi's only), aggregation
+// Which rows: units target | std | pre-tanh or action-cell (eps_pi's), aggregation
 // joint | per-dim (eps_pi: joint).
 struct StudySelection {
   StudyMetric metric = StudyMetric::kEpsM;

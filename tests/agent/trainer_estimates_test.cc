@@ -304,11 +304,17 @@ TEST(TrainerEstimatesTest, EstimatorStudyReproducesTheRunsOwnSettingAndChangesNo
   off.erase("wall_time");
   EXPECT_EQ(on, off);
   auto study = Columns(with + "/estimates-study.csv");
-  // 2 epochs x 3 resolutions x (2 units x 2 aggregations of the model errors, eps_pi).
-  ASSERT_EQ(study["samples"].size(), 2u * 3 * 5);
+  // 2 epochs x 3 resolutions x (2 units x 2 aggregations of the model errors, eps_pi pre-tanh and in cells).
+  ASSERT_EQ(study["samples"].size(), 2u * 3 * 6);
   int matched = 0, matched_pi = 0;
   for (size_t i = 0; i < study["samples"].size(); ++i) {
-    const size_t row = i / 15;  // The epoch's progress row.
+    const size_t row = i / 18;  // The epoch's progress row.
+    if (study["units"][i] == "action-cell") {
+      EXPECT_EQ(study["eps_m"][i], "nan");
+      const double mean = std::stod(study["eps_pi_tv_mean"][i]);
+      EXPECT_TRUE(mean >= 0 && mean <= 1) << i;
+      continue;
+    }
     if (study["units"][i] == "pre-tanh") {
       EXPECT_EQ(study["eps_m"][i], "nan");
       const double mean = std::stod(study["eps_pi_tv_mean"][i]), se = std::stod(study["eps_pi_tv_mean_std_error"][i]);

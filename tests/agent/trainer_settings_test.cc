@@ -59,6 +59,19 @@ TEST(TrainerSettingsTest, ValidateNamesTheParameter) {
     s.eps_pi_resolution = bad;
     EXPECT_NE(ErrorOf([&] { s.Validate(); }).find("eps_pi_resolution"), std::string::npos) << bad;
   }
+  for (double bad : {-0.1, 2.5}) {
+    s = TrainerSettings();
+    EXPECT_EQ(s.eps_pi_cell, 0.0);  // Off unless asked.
+    s.eps_pi_cell = bad;
+    EXPECT_NE(ErrorOf([&] { s.Validate(); }).find("eps_pi_cell"), std::string::npos) << bad;
+  }
+  s = TrainerSettings();
+  s.eps_pi_cell = 0.1;
+  EXPECT_NO_THROW(s.Validate());
+  s.eps_pi_resolution = 0.3;
+  EXPECT_NE(ErrorOf([&] { s.Validate(); }).find("eps_pi_cell must be 0 when eps_pi_resolution is set (0.3)"),
+            std::string::npos)
+      << ErrorOf([&] { s.Validate(); });
 }
 
 TEST(TrainerSettingsTest, SplitOracleModelsNeedOneStepBranches) {
