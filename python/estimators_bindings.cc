@@ -37,11 +37,12 @@ e::ModelErrorSettings MakeModelSettings(double resolution, const py::object& res
   return s;
 }
 
-e::PolicyShiftSettings MakePolicySettings(double quantile, int mc_samples, double resolution) {
+e::PolicyShiftSettings MakePolicySettings(double quantile, int mc_samples, double resolution, double action_cell) {
   e::PolicyShiftSettings s;
   s.quantile = quantile;
   s.mc_samples = mc_samples;
   s.resolution = resolution;
+  s.action_cell = action_cell;
   s.Validate();
   return s;
 }
@@ -100,7 +101,9 @@ const char* kPolicySettingsDoc = R"(Settings of policy_shift (estimators::Policy
 quantile: over histories, in (0, 1); Definition 2 takes the max, a high quantile is its
 stable surrogate. mc_samples: Monte Carlo draws per history, >= 2. resolution: s of the TV in
 pre-tanh action units, both policies jittered by N(0, s^2) before tanh, in [0, 10]; 0 is
-Definition 2 as printed. Validated on construction.)";
+Definition 2 as printed. action_cell: the width of action cells instead, both policies read
+by the cell (ceil(2 / width) per dimension on [-1, 1]) their action falls in, in [0, 2]; 0:
+off; at most one of resolution and action_cell is non-zero. Validated on construction.)";
 
 const char* kPolicyShiftDoc = R"(eps_pi (Definition 2): the shift between the current policy and pi_D.
 
@@ -172,9 +175,11 @@ void BindEstimators(py::module_& m) {
       .Field("quantile", &e::PolicyShiftSettings::quantile, "Quantile over histories.")
       .Field("mc_samples", &e::PolicyShiftSettings::mc_samples, "Monte Carlo draws per history.")
       .Field("resolution", &e::PolicyShiftSettings::resolution, "Pre-tanh jitter std s of the TV (0: none).")
+      .Field("action_cell", &e::PolicyShiftSettings::action_cell, "Width of the action cells (0: none).")
       .Done()
       .def(py::init(&MakePolicySettings), py::kw_only(), py::arg("quantile") = policy.quantile,
-           py::arg("mc_samples") = policy.mc_samples, py::arg("resolution") = policy.resolution);
+           py::arg("mc_samples") = policy.mc_samples, py::arg("resolution") = policy.resolution,
+           py::arg("action_cell") = policy.action_cell);
   // The defaults are shown as the constructor calls that make them.
   const auto model_settings = py::arg_v("settings", model, "ModelErrorSettings()");
   const auto policy_settings = py::arg_v("settings", policy, "PolicyShiftSettings()");

@@ -79,7 +79,7 @@ def test_settings_default_to_the_cpp_defaults():
     assert repr(estimators.ModelErrorSettings()) == ("ModelErrorSettings(resolution=0.1, "
                                                      "resolution_per_dim=array([], dtype=float64), mc_samples=64, "
                                                      "quantile=0.95)")
-    assert repr(estimators.PolicyShiftSettings()) == "PolicyShiftSettings(quantile=0.95, mc_samples=128, resolution=0.0)"
+    assert repr(estimators.PolicyShiftSettings()) == "PolicyShiftSettings(quantile=0.95, mc_samples=128, resolution=0.0, action_cell=0.0)"
 
 
 def test_an_ensemble_of_identical_members_is_one_gaussian():
@@ -135,6 +135,20 @@ def test_policy_shift_at_a_resolution_is_the_tv_of_the_jittered_gaussians():
     assert shift.tv.mean == pytest.approx(want, abs=SE * shift.tv.std_error + 1e-9)
     raw = estimators.policy_shift(mean_pi, log_std, mean_d, log_std, seed=3)
     assert shift.tv.mean < raw.tv.mean  # Data processing.
+
+
+def test_policy_shift_in_action_cells_merges_saturated_policies():
+    # Pre-tanh means 3 and 4 with sd 0.1: disjoint before tanh, both in the top cell [0.9, 1].
+    rows = 50
+    mean_pi, mean_d = np.full((rows, 2), 3.0), np.full((rows, 2), 4.0)
+    log_std = np.full((rows, 2), np.log(0.1))
+    cells = estimators.policy_shift(
+        mean_pi, log_std, mean_d, log_std, settings=estimators.PolicyShiftSettings(action_cell=0.1), seed=1)
+    raw = estimators.policy_shift(mean_pi, log_std, mean_d, log_std, seed=1)
+    assert raw.tv_lower.mean > 0.999
+    assert cells.tv.max < 1e-12 and cells.kl.max < 1e-12
+    with pytest.raises(ValueError, match="resolution and action_cell"):
+        estimators.PolicyShiftSettings(resolution=0.3, action_cell=0.1)
 
 
 def test_no_shift_is_zero():
