@@ -120,10 +120,9 @@ TEST(EstimateStudyTest, WithoutDataTheRowsAreNanAndTheLogLineIsAsDocumented) {
             "eps_m_prime_by_depth,eps_pi,eps_pi_std_error,eps_pi_tv_mean,eps_pi_tv_mean_std_error");
 }
 
-// eps_pi's rows: both heads jittered by N(0, s^2) before tanh, so on one-dimensional Gaussian
-// heads TV(N(m1, v1 + s^2), N(m2, v2 + s^2)) in closed form, falling with s; none above 10.
-TEST(EstimateStudyTest, PolicyShiftRowsAreTheJitteredTvOfTheHeads) {
-  const int rows = 300;
+// The same pair of one-dimensional heads on every row: pi_phi N(0.4, e^-4), the
+// collector N(-0.1, e^-2) (pre-tanh), 1000 draws per row.
+StudyInputs OneDimensionalHeads(int rows) {
   StudyInputs in;
   in.heads.mean_pi = Eigen::MatrixXd::Constant(rows, 1, 0.4);
   in.heads.log_std_pi = Eigen::MatrixXd::Constant(rows, 1, -2.0);
@@ -131,6 +130,13 @@ TEST(EstimateStudyTest, PolicyShiftRowsAreTheJitteredTvOfTheHeads) {
   in.heads.log_std_d = Eigen::MatrixXd::Constant(rows, 1, -1.0);
   in.heads.uniform = Eigen::VectorXi::Zero(rows);
   in.policy_shift.mc_samples = 1000;
+  return in;
+}
+
+// eps_pi's rows: both heads jittered by N(0, s^2) before tanh, so on one-dimensional Gaussian
+// heads TV(N(m1, v1 + s^2), N(m2, v2 + s^2)) in closed form, falling with s; none above 10.
+TEST(EstimateStudyTest, PolicyShiftRowsAreTheJitteredTvOfTheHeads) {
+  const StudyInputs in = OneDimensionalHeads(300);
   std::mt19937_64 rng(8);
   const std::vector<double> resolutions = {0.03, 0.3, 3, 30};
   const std::vector<StudyRow> out = MeasureStudy(resolutions, in, rng);
@@ -158,14 +164,7 @@ TEST(EstimateStudyTest, PolicyShiftRowsAreTheJitteredTvOfTheHeads) {
 // cells (2, 1, 0.5, 0.25) never lower it as they refine, one cell of width 2 sees
 // no shift, and none is above the unsmoothed TV.
 TEST(EstimateStudyTest, PolicyShiftRowsInCellsAreTheExactCellTv) {
-  const int rows = 200;
-  StudyInputs in;
-  in.heads.mean_pi = Eigen::MatrixXd::Constant(rows, 1, 0.4);
-  in.heads.log_std_pi = Eigen::MatrixXd::Constant(rows, 1, -2.0);
-  in.heads.mean_d = Eigen::MatrixXd::Constant(rows, 1, -0.1);
-  in.heads.log_std_d = Eigen::MatrixXd::Constant(rows, 1, -1.0);
-  in.heads.uniform = Eigen::VectorXi::Zero(rows);
-  in.policy_shift.mc_samples = 1000;
+  const StudyInputs in = OneDimensionalHeads(200);
   const double unsmoothed = estimators::TvGaussian1d(0.4, std::exp(-2.0), -0.1, std::exp(-1.0));
   std::mt19937_64 rng(9);
   double coarser = 0;
