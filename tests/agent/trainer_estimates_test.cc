@@ -343,6 +343,38 @@ TEST(TrainerEstimatesTest, EstimatorStudyReproducesTheRunsOwnSettingAndChangesNo
   EXPECT_EQ(matched_pi, 2);
 }
 
+// With eps-pi-cell the run's own eps_pi is the TV in action cells: the study's
+// action-cell row at that width measures the same (within the standard errors,
+// its own draws), and it is not above the near-raw TV of the study's pre-tanh
+// row at s = 0.001 beyond their noise (data processing).
+TEST(TrainerEstimatesTest, TheRunsEpsPiInActionCellsIsTheStudysAtThatWidth) {
+  TrainerSettings s = Short("m3po");
+  s.eps_pi_cell = 0.5;
+  s.eps_study = "0.001,0.5";
+  const std::string d = TempDir("cells");
+  Trainer(s, d).Run(nullptr);
+  auto run = Columns(d + "/progress.csv"), study = Columns(d + "/estimates-study.csv");
+  int matched = 0;
+  for (size_t i = 0; i < study["samples"].size(); ++i) {
+    if (study["units"][i] != "action-cell" || study["resolution"][i] != "0.5") continue;
+    size_t row = 0;
+    while (run["samples"][row] != study["samples"][i]) ++row;
+    const double mean = std::stod(study["eps_pi_tv_mean"][i]), se = std::stod(study["eps_pi_tv_mean_std_error"][i]);
+    const double run_mean = std::stod(run["eps_pi_tv_mean"][row]);
+    const double run_se = std::stod(run["eps_pi_tv_mean_std_error"][row]);
+    EXPECT_NEAR(mean, run_mean, 4 * std::hypot(se, run_se) + 1e-9) << "samples " << study["samples"][i];
+    for (size_t j = 0; j < study["samples"].size(); ++j) {
+      if (study["samples"][j] == study["samples"][i] && study["units"][j] == "pre-tanh" &&
+          study["resolution"][j] == "0.001") {
+        const double raw = std::stod(study["eps_pi_tv_mean"][j]), raw_se = std::stod(study["eps_pi_tv_mean_std_error"][j]);
+        EXPECT_LT(run_mean, raw + 4 * std::hypot(run_se, raw_se)) << "samples " << study["samples"][i];
+      }
+    }
+    ++matched;
+  }
+  EXPECT_EQ(matched, 2);
+}
+
 TEST(TrainerEstimatesTest, PearlLeavesTheEstimatesNan) {
   TrainerSettings s = Short("pearl");
   s.epochs = 1;
