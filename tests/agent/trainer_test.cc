@@ -104,8 +104,8 @@ void ExpectResumedRunEqualsUninterrupted(const TrainerSettings& s, const std::st
   if (!s.eps_study.empty()) {
     const std::string sa = m3po::testing::ReadFile(a + "/estimates-study.csv");
     EXPECT_EQ(sa, m3po::testing::ReadFile(b + "/estimates-study.csv"));
-    // 5 rows per resolution (at most 10) per epoch once the model is fitted (all three epochs here).
-    EXPECT_EQ(std::count(sa.begin(), sa.end(), '\n'), 1 + 3 * 5 * static_cast<long>(EpsStudyResolutions(s).size()));
+    // 6 rows per resolution (at most 2, as here) per epoch once the model is fitted (all three epochs here).
+    EXPECT_EQ(std::count(sa.begin(), sa.end(), '\n'), 1 + 3 * 6 * static_cast<long>(EpsStudyResolutions(s).size()));
   }
 }
 
