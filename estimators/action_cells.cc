@@ -124,8 +124,8 @@ void CellShiftRows(const MatrixRef& mean_pi, const MatrixRef& log_std_pi, const 
     kl(i) = std::max(0.0, kl_cp);
     const double kl_min = std::max(0.0, std::min(kl_cp, kl_pc));
     lower(i) = max_tv;
-    upper(i) = std::max(max_tv, std::min({1.0 - keep, std::sqrt(0.5 * kl_min), std::sqrt(-std::expm1(-kl_min))}));
-    double sum = 0.0, sum_sq = 0.0;
+    upper(i) = std::max(max_tv, std::min(1.0 - keep, TvUpperFromKl(kl_min)));
+    MonteCarloMean g;
     for (int s = 0; s < samples; ++s) {
       // L = log c - log p at a cell vector drawn from each law; a pair shares its uniforms.
       double l_at_c = 0.0, l_at_p = 0.0;
@@ -138,14 +138,10 @@ void CellShiftRows(const MatrixRef& mean_pi, const MatrixRef& log_std_pi, const 
         l_at_c += log_c(jc, d) - log_p(jc, d);
         l_at_p += log_c(jp, d) - log_p(jp, d);
       }
-      const double g = 0.5 * (std::fabs(std::tanh(0.5 * l_at_c)) + std::fabs(std::tanh(0.5 * l_at_p)));
-      sum += g;
-      sum_sq += g * g;
+      g.Add(TvPairTerm(l_at_c, l_at_p));
     }
-    const double m = static_cast<double>(samples);
-    const double mean = sum / m;
-    tv(i) = mean;
-    std_error(i) = std::sqrt(std::max(0.0, (sum_sq - m * mean * mean) / (m - 1.0)) / m);
+    tv(i) = g.mean();
+    std_error(i) = g.std_error();
   }
 }
 

@@ -112,23 +112,18 @@ ModelErrorRows ComputeEnsembleErrorRows(const std::vector<Eigen::MatrixXd>& memb
     return lp - LogMeanExp(member_lq);
   };
   for (Eigen::Index i = 0; i < n; ++i) {
-    double sum = 0.0, sum_sq = 0.0;
+    MonteCarloMean g;
     for (int k = 0; k < settings.mc_samples; ++k) {
       for (Eigen::Index d = 0; d < dims; ++d) x(d) = target(i, d) + s(d) * normal(rng);
-      const double at_p = std::fabs(std::tanh(0.5 * log_ratio(i)));
+      const double l_at_p = log_ratio(i);  // Before x is redrawn from q.
       const int e = pick(rng);
       for (Eigen::Index d = 0; d < dims; ++d) {
         x(d) = member_mean[e](i, d) + std::exp(log_q[e](i, d)) * normal(rng);
       }
-      const double at_q = std::fabs(std::tanh(0.5 * log_ratio(i)));
-      const double g = 0.5 * (at_p + at_q);
-      sum += g;
-      sum_sq += g * g;
+      g.Add(TvPairTerm(l_at_p, log_ratio(i)));
     }
-    const double m = settings.mc_samples;
-    const double mean = sum / m;
-    rows.tv(i) = mean;
-    rows.tv_std_error(i) = std::sqrt(std::max(0.0, (sum_sq - m * mean * mean) / (m - 1.0)) / m);
+    rows.tv(i) = g.mean();
+    rows.tv_std_error(i) = g.std_error();
   }
   return rows;
 }

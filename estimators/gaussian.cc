@@ -155,8 +155,7 @@ void TvBoundsRows(const MatrixRef& mean_p, const MatrixRef& log_std_p, const Mat
     const double kl = std::max(0.0, std::min(kl_pq, kl_qp));
     double up = std::sqrt(std::max(0.0, 1.0 - bc * bc));
     up = std::min(up, -std::expm1(log_no_diff));
-    up = std::min(up, std::sqrt(0.5 * kl));
-    up = std::min(up, std::sqrt(-std::expm1(-kl)));
+    up = std::min(up, TvUpperFromKl(kl));
     double lo = std::max(1.0 - bc, max_tv);
     // Exact in 1-D: both are TvGaussian1d there; rounding must not cross them.
     if (mean_p.cols() == 1) up = lo = max_tv;
@@ -187,7 +186,7 @@ void TvMonteCarloRows(const MatrixRef& mean_p, const MatrixRef& log_std_p,
       p_scale(d) = std::exp(lsq - lsp);
       log_norm += lsq - lsp;
     }
-    double sum = 0.0, sum_sq = 0.0;
+    MonteCarloMean g;
     for (int s = 0; s < samples; ++s) {
       // L(x) = log p(x) - log q(x) at x_p = mu_p + sigma_p z and x_q = mu_q + sigma_q z.
       double l_at_p = log_norm, l_at_q = log_norm;
@@ -198,15 +197,10 @@ void TvMonteCarloRows(const MatrixRef& mean_p, const MatrixRef& log_std_p,
         l_at_p += 0.5 * (zq_at_p * zq_at_p - z * z);
         l_at_q += 0.5 * (z * z - zp_at_q * zp_at_q);
       }
-      const double g = 0.5 * (std::fabs(std::tanh(0.5 * l_at_p)) + std::fabs(std::tanh(0.5 * l_at_q)));
-      sum += g;
-      sum_sq += g * g;
+      g.Add(TvPairTerm(l_at_p, l_at_q));
     }
-    const double n = samples;
-    const double mean = sum / n;
-    const double var = std::max(0.0, (sum_sq - n * mean * mean) / (n - 1.0));
-    tv(i) = mean;
-    std_error(i) = std::sqrt(var / n);
+    tv(i) = g.mean();
+    std_error(i) = g.std_error();
   }
 }
 

@@ -8,6 +8,8 @@
 // the pre-tanh means and log-stds.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include <Eigen/Core>
@@ -27,6 +29,36 @@ double KlGaussian1d(double mu_p, double sigma_p, double mu_q, double sigma_q);
 // 2 Phi(|mu_p - mu_q| / (2 sigma)) - 1; otherwise from the two crossing points
 // of the densities (sum of CDF differences over the three regions).
 double TvGaussian1d(double mu_p, double sigma_p, double mu_q, double sigma_q);
+
+// The KL's bounds on the TV of the same pair: min(sqrt(kl / 2) (Pinsker),
+// sqrt(1 - exp(-kl)) (Bretagnolle-Huber)), kl >= 0 in nats, either direction.
+inline double TvUpperFromKl(double kl) { return std::min(std::sqrt(0.5 * kl), std::sqrt(-std::expm1(-kl))); }
+
+// The Monte Carlo TV estimators' terms: TV = E_m[|p - q| / (p + q)] with
+// m = (p + q) / 2, sampled as g = (|tanh(L_p / 2)| + |tanh(L_q / 2)|) / 2, L_p and
+// L_q the log ratio log p - log q at a draw from p and one from q; g in [0, 1].
+inline double TvPairTerm(double l_at_p, double l_at_q) {
+  return 0.5 * (std::fabs(std::tanh(0.5 * l_at_p)) + std::fabs(std::tanh(0.5 * l_at_q)));
+}
+
+// Mean and standard error (sample sd / sqrt(n), n >= 2) of one row's terms.
+class MonteCarloMean {
+ public:
+  void Add(double g) {
+    sum_ += g;
+    sum_sq_ += g * g;
+    ++n_;
+  }
+  double mean() const { return sum_ / n_; }
+  double std_error() const {
+    const double n = n_, m = mean();
+    return std::sqrt(std::max(0.0, (sum_sq_ - n * m * m) / (n - 1.0)) / n);
+  }
+
+ private:
+  double sum_ = 0.0, sum_sq_ = 0.0;
+  int n_ = 0;
+};
 
 // Throws std::invalid_argument unless the four matrices have the same shape,
 // at least one row and one column, and finite entries. `what` names the

@@ -98,7 +98,7 @@ PolicyShiftEstimate EstimatePolicyShiftToCollectors(const MatrixRef& mean_pi, co
       const Eigen::Index r = unif[static_cast<size_t>(i)];
       kl(r) = a(i), tv(r) = d(i), se(r) = e(i);
       lower(r) = 0.0;
-      upper(r) = std::min({1.0, std::sqrt(0.5 * a(i)), std::sqrt(-std::expm1(-a(i)))});
+      upper(r) = std::min(1.0, TvUpperFromKl(a(i)));
     }
   }
   PolicyShiftEstimate out;

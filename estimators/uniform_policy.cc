@@ -106,7 +106,7 @@ void TvUniformMonteCarloRows(const MatrixRef& mean, const MatrixRef& log_std, in
   const double half_log_2pi = 0.5 * std::log(2.0 * M_PI);
   const double jitter = law.resolution();
   for (Eigen::Index i = 0; i < mean.rows(); ++i) {
-    double sum = 0.0, sum_sq = 0.0;
+    MonteCarloMean g;
     for (int s = 0; s < samples; ++s) {
       // L(x) = log p(x) - log q(x), p the Gaussian, q the uniform's pre-tanh law.
       double l_at_p = 0.0, l_at_q = 0.0;
@@ -123,14 +123,10 @@ void TvUniformMonteCarloRows(const MatrixRef& mean, const MatrixRef& log_std, in
         const double zq = (x_q - mu) * inv_sigma;
         l_at_q += -0.5 * zq * zq - ls - half_log_2pi - law.LogDensity(x_q);
       }
-      const double g = 0.5 * (std::fabs(std::tanh(0.5 * l_at_p)) + std::fabs(std::tanh(0.5 * l_at_q)));
-      sum += g;
-      sum_sq += g * g;
+      g.Add(TvPairTerm(l_at_p, l_at_q));
     }
-    const double n = samples;
-    const double m = sum / n;
-    tv(i) = m;
-    std_error(i) = std::sqrt(std::max(0.0, (sum_sq - n * m * m) / (n - 1.0)) / n);
+    tv(i) = g.mean();
+    std_error(i) = g.std_error();
   }
 }
 

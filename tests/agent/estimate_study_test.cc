@@ -180,7 +180,9 @@ TEST(EstimateStudyTest, PolicyShiftRowsInCellsAreTheExactCellTv) {
     EXPECT_NEAR(p.tv_mean, lower(0), 4 * p.tv_mean_std_error + 1e-9) << w;
     EXPECT_GE(lower(0), coarser - 1e-12) << w;
     EXPECT_LE(lower(0), unsmoothed) << w;
-    if (w == 2.0) EXPECT_LT(p.tv_mean, 1e-12);
+    if (w == 2.0) {
+      EXPECT_LT(p.tv_mean, 1e-12);
+    }
     coarser = lower(0);
   }
   EXPECT_GT(coarser, 0.5);
