@@ -1,7 +1,7 @@
 # python/: the m3po Python package (pybind11), a second front end beside the
-# CLI in apps/. It links m3po_bounds and m3po_estimators and is assembled in
-# ${CMAKE_BINARY_DIR}/python/m3po, importable with PYTHONPATH=build/python
-# (docs/python.md). Skipped, with a message, when Python's headers, numpy or
+# CLI in apps/. It links m3po_bounds, m3po_estimators and m3po_envs, and is
+# assembled in ${CMAKE_BINARY_DIR}/python/m3po, importable with
+# PYTHONPATH=build/python (docs/python.md). Skipped, with a message, when Python's headers, numpy or
 # pybind11 are missing.
 
 # Debian's interpreter: python3-numpy and python3-pytest install for it, while
@@ -33,13 +33,14 @@ pybind11_add_module(m3po_python MODULE NO_EXTRAS
   bounds_bindings.cc
   verify_bindings.cc
   estimators_bindings.cc
+  envs_bindings.cc
 )
 set_target_properties(m3po_python PROPERTIES OUTPUT_NAME _m3po LIBRARY_OUTPUT_DIRECTORY ${M3PO_PYTHON_DIR})
 target_compile_definitions(m3po_python PRIVATE M3PO_VERSION="${PROJECT_VERSION}")
-target_link_libraries(m3po_python PRIVATE m3po_bounds m3po_estimators)
+target_link_libraries(m3po_python PRIVATE m3po_bounds m3po_estimators m3po_envs)
 # The static libraries end up inside a shared object. Their symbols stay
 # hidden in it, so the module exports only its init function.
-set_target_properties(m3po_common m3po_bounds m3po_estimators PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(m3po_common m3po_bounds m3po_estimators m3po_envs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_options(m3po_python PRIVATE -Wl,--exclude-libs,ALL)
 # In an AVX2 build, importing on a CPU without AVX2/FMA stops with the guard's
 # message instead of an illegal instruction (cmake/simd.cmake).
@@ -50,7 +51,7 @@ endif()
 
 # The package's Python files and type stubs, copied at configure time (an edit
 # re-runs the configure step).
-foreach(f __init__.py __init__.pyi bounds.pyi verify.pyi estimators.pyi py.typed)
+foreach(f __init__.py __init__.pyi bounds.pyi verify.pyi estimators.pyi envs.pyi py.typed)
   configure_file(m3po/${f} ${M3PO_PYTHON_DIR}/${f} COPYONLY)
 endforeach()
 

@@ -1,4 +1,4 @@
-// The three submodules of the m3po Python module (docs/python.md), each
+// The four submodules of the m3po Python module (docs/python.md), each
 // filled in by its own file.
 #pragma once
 
@@ -11,5 +11,6 @@ namespace py = pybind11;
 void BindBounds(py::module_& m);      // m3po.bounds: bounds/theorems, choose_k, depth_aware
 void BindVerify(py::module_& m);      // m3po.verify: bounds/finite_mdp, verifier, instance_io
 void BindEstimators(py::module_& m);  // m3po.estimators: estimators/
+void BindEnvs(py::module_& m);        // m3po.envs: envs/
 
 }  // namespace m3po::python

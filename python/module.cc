@@ -1,5 +1,5 @@
 // The compiled part of the m3po package: m3po._m3po, holding the submodules
-// bounds, verify and estimators. Each is also entered in sys.modules under
+// bounds, verify, estimators and envs. Each is also entered in sys.modules under
 // its public name, so `import m3po.bounds` and `from m3po.bounds import ...`
 // work without a Python file per submodule.
 #include <pybind11/pybind11.h>
@@ -32,4 +32,8 @@ PYBIND11_MODULE(_m3po, m) {
             "eps_m, eps_m', eps_pi, the per-depth errors E_j and the slope d eps_m' / d eps_pi from "
             "arrays of predicted Gaussians (docs/estimators.md).",
             m3po::python::BindEstimators);
+  submodule("envs",
+            "The environments of `m3po env list` (point-mass, the paper's six MuJoCo tasks, Gymnasium's "
+            "HalfCheetah-v4 and Hopper-v4), stepped as Gymnasium's API steps (docs/envs.md).",
+            m3po::python::BindEnvs);
 }

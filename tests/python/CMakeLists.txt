@@ -6,7 +6,7 @@ if(pytest_missing)
   message(STATUS "m3po Python tests: skipped (no pytest for ${Python_EXECUTABLE}: apt-get install python3-pytest)")
   return()
 endif()
-foreach(suite bounds verify estimators stubs examples speed)
+foreach(suite bounds verify estimators envs stubs examples speed)
   add_test(NAME python_${suite}
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_${suite}.py)
   # No bytecode: the suites live in the source tree.

@@ -12,7 +12,7 @@ import pytest
 
 import m3po
 
-SUBMODULES = ["bounds", "verify", "estimators"]
+SUBMODULES = ["bounds", "verify", "estimators", "envs"]
 
 
 def stub(name):
