@@ -228,6 +228,8 @@ TEST(SweepCliTest, ARunningFolderIsLeftToItsTrainer) {
 // the settings of the runs committed from it under results/ (results/NAME from
 // sweeps/NAME.ini, or results/NAME-COMMIT from sweeps/NAME.ini run by that
 // build), so that running a committed sweep again gives the committed runs.
+// A results folder without a sweep holds a reproduce.sh and run folders whose
+// logs `m3po plot curves` reads.
 TEST(SweepCliTest, EveryCommittedSweepPlansAndMatchesItsCommittedResults) {
   namespace fs = std::filesystem;
   const fs::path source(M3PO_SOURCE_DIR);
@@ -248,7 +250,23 @@ TEST(SweepCliTest, EveryCommittedSweepPlansAndMatchesItsCommittedResults) {
     if (!fs::exists(sweep) && name.size() > 8 && name[name.size() - 8] == '-') {
       sweep = source / "sweeps" / (name.substr(0, name.size() - 8) + ".ini");
     }
-    ASSERT_TRUE(fs::exists(sweep)) << "results/" << name << " has no sweep file in sweeps/";
+    if (!fs::exists(sweep)) {
+      // Runs made outside the sweeps (a reference learner, examples/) say how: a reproduce.sh
+      // beside run folders that each hold their log and settings.
+      ASSERT_TRUE(fs::exists(e.path() / "reproduce.sh"))
+          << "results/" << name << " has no sweep file in sweeps/ and no reproduce.sh";
+      int runs = 0;
+      for (const auto& run : fs::directory_iterator(e.path())) {
+        if (!run.is_directory()) continue;
+        ++runs;
+        EXPECT_TRUE(fs::exists(run.path() / "progress.csv")) << run.path();
+        EXPECT_TRUE(fs::exists(run.path() / "config.ini")) << run.path();
+        const auto plot = RunM3po("plot curves --runs " + run.path().string() + " --out " + dir / "run.png");
+        EXPECT_EQ(plot.exit_code, 0) << run.path() << ": " << plot.err;
+      }
+      EXPECT_GT(runs, 0) << "results/" << name;
+      continue;
+    }
     ++results;
     const auto r = RunM3po("sweep plan " + sweep.string() + " --root " + e.path().string());
     EXPECT_EQ(r.exit_code, 0) << sweep << ": " << r.err;
