@@ -1,0 +1,17 @@
+# Drawn by m3po plot. Redraw with `gnuplot sac-vs-torch-return-hopper.gp` in this folder.
+if (!exists("datafile")) datafile = 'sac-vs-torch-return-hopper.csv'
+if (!exists("outfile")) outfile = 'sac-vs-torch-return-hopper.png'
+set terminal pngcairo size 900,500 enhanced font 'sans,10'
+set output outfile
+set datafile separator comma
+set title 'mean and standard deviation across seeds'
+set xlabel 'samples'
+set ylabel 'return_mean' noenhanced
+set grid
+set key below noenhanced
+set style fill transparent solid 0.25 noborder
+plot datafile index 0 skip 1 using 3:($5-$6):($5+$6) with filledcurves lc 1 notitle, \
+  datafile index 0 skip 1 using 3:5 with linespoints pt 7 ps 0.6 lw 2 lc 1 title 'sac / hopper (10 seeds)', \
+  datafile index 1 skip 1 using 3:($5-$6):($5+$6) with filledcurves lc 2 notitle, \
+  datafile index 1 skip 1 using 3:5 with linespoints pt 7 ps 0.6 lw 2 lc 2 title 'sac-torch / hopper (3 seeds)'
+unset output
