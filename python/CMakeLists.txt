@@ -1,8 +1,8 @@
 # python/: the m3po Python package (pybind11), a second front end beside the
 # CLI in apps/. It links m3po_bounds, m3po_estimators and m3po_envs, and is
 # assembled in ${CMAKE_BINARY_DIR}/python/m3po, importable with
-# PYTHONPATH=build/python (docs/python.md). Skipped, with a message, when Python's headers, numpy or
-# pybind11 are missing.
+# PYTHONPATH=build/python (docs/python.md). Skipped, with a message, when
+# Python's headers, numpy or pybind11 are missing.
 
 # Debian's interpreter: python3-numpy and python3-pytest install for it, while
 # a python3 earlier on PATH (pyenv, a venv) may lack them. -DPython_EXECUTABLE=
