@@ -20,9 +20,11 @@ add_library(m3po_agent
   live_estimator.cc
   memory_plan.cc
   model_factory.cc
+  policy_age.cc
   policy_evaluation.cc
   progress_log.cc
   run_directory.cc
+  saved_run.cc
   trainer.cc
   trainer_checkpoint.cc
   trainer_settings.cc

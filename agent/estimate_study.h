@@ -43,6 +43,9 @@ struct PolicyHeads {
   Eigen::MatrixXd mean_pi, log_std_pi, mean_d, log_std_d;
   Eigen::VectorXi uniform;
   bool empty() const { return mean_pi.size() == 0; }
+  bool AllFinite() const {
+    return mean_pi.allFinite() && log_std_pi.allFinite() && mean_d.allFinite() && log_std_d.allFinite();
+  }
 };
 
 // eps_pi as the run reports it: the TV's quantile over histories (Definition

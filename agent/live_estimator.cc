@@ -75,6 +75,26 @@ EstimateSettings EstimateSettingsOf(const TrainerSettings& s) {
 
 }  // namespace
 
+bool CollectorHeadsAt(const EpisodeStore& d_env, const CollectionRecord& collection, const std::vector<long>& steps,
+                      Sac& policy, TransitionBatch& scratch, PolicyHeads* heads) {
+  const int n = static_cast<int>(steps.size());
+  const int act_dim = d_env.layout().act_dim;
+  scratch.Resize(d_env.layout(), n);
+  Eigen::MatrixXf mean_pi, log_std_pi, mean_d(n, act_dim), log_std_d(n, act_dim);
+  Eigen::VectorXi uniform = Eigen::VectorXi::Zero(n);
+  for (int i = 0; i < n; ++i) {
+    const long step = steps[static_cast<size_t>(i)];
+    d_env.FillTransition(d_env.StepAt(step), scratch, i);
+    uniform(i) = collection.IsUniform(step) ? 1 : 0;
+    mean_d.row(i) = collection.Mean(step).transpose();
+    log_std_d.row(i) = collection.LogStd(step).transpose();
+  }
+  policy.GaussianParams(scratch.window, scratch.obs, &mean_pi, &log_std_pi);
+  *heads = {mean_pi.cast<double>(), log_std_pi.cast<double>(), mean_d.cast<double>(), log_std_d.cast<double>(),
+            uniform};
+  return heads->AllFinite();
+}
+
 void EstimateSettings::Validate() const {
   const auto need = [](bool ok, const char* what) {
     if (!ok) throw std::invalid_argument(std::string("EstimateSettings: ") + what);
@@ -167,27 +187,22 @@ const Estimates& LiveEstimator::Measure(const EstimateInputs& in) {
   if (by_collectors ? n_env > 0 : pi_d_fitted_) {
     const int h = es.policy_histories;
     batch_.Resize(layout_, h);
-    Eigen::MatrixXf mean_pi, log_std_pi, mean_d, log_std_d;
-    Eigen::VectorXi uniform = Eigen::VectorXi::Zero(h);
+    bool finite = false;
     if (by_collectors) {
-      mean_d.resize(h, layout_.act_dim);
-      log_std_d.resize(h, layout_.act_dim);
+      std::vector<long> steps(static_cast<size_t>(h));
       std::uniform_int_distribution<long> pick(0, n_env - 1);
-      for (int i = 0; i < h; ++i) {
-        const long step = pick(rng_);
-        d_env.FillTransition(d_env.StepAt(step), batch_, i);
-        uniform(i) = collection_.IsUniform(step) ? 1 : 0;
-        mean_d.row(i) = collection_.Mean(step).transpose();
-        log_std_d.row(i) = collection_.LogStd(step).transpose();
-      }
+      for (long& step : steps) step = pick(rng_);
+      finite = CollectorHeadsAt(d_env, collection_, steps, in.policy, batch_, &heads);
     } else {
+      Eigen::MatrixXf mean_pi, log_std_pi, mean_d, log_std_d;
       for (int i = 0; i < h; ++i) d_env.FillTransition(d_env.Sample(rng_), batch_, i);
       pi_d_.policy().GaussianParams(batch_.window, batch_.obs, &mean_d, &log_std_d);
-    }
-    in.policy.GaussianParams(batch_.window, batch_.obs, &mean_pi, &log_std_pi);
-    if (mean_pi.allFinite() && log_std_pi.allFinite() && mean_d.allFinite() && log_std_d.allFinite()) {
+      in.policy.GaussianParams(batch_.window, batch_.obs, &mean_pi, &log_std_pi);
       heads = {mean_pi.cast<double>(), log_std_pi.cast<double>(), mean_d.cast<double>(), log_std_d.cast<double>(),
-               uniform};
+               Eigen::VectorXi::Zero(h)};
+      finite = heads.AllFinite();
+    }
+    if (finite) {
       const PolicyShiftValues p = PolicyShiftOf(heads, es.policy_shift, rng_);
       e.eps_pi = p.eps_pi;
       e.eps_pi_std_error = p.eps_pi_std_error;
@@ -196,6 +211,7 @@ const Estimates& LiveEstimator::Measure(const EstimateInputs& in) {
       e.eps_pi_kl = p.kl;
       e.eps_pi_kl_std_error = p.kl_std_error;
     } else {
+      heads = PolicyHeads();
       if (in.event) in.event("pi_phi or pi_D gave non-finite Gaussians; eps_pi not measured");
     }
   }

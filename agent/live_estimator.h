@@ -60,6 +60,12 @@ struct EstimateInputs {
   std::function<void(const std::string&)> event;  // Told what could not be measured and why.
 };
 
+// pi_phi's and the collectors' pre-tanh heads at D_env's steps `steps`
+// (insertion order; the collection record holds one entry per D_env step),
+// through scratch. False if any is non-finite.
+bool CollectorHeadsAt(const EpisodeStore& d_env, const CollectionRecord& collection, const std::vector<long>& steps,
+                      Sac& policy, TransitionBatch& scratch, PolicyHeads* heads);
+
 // Measures Estimates for one run, from its own generator (so measuring never
 // changes training), keeping pi_D (fitted by behaviour cloning, Figure 12)
 // and the slope's window of (eps_pi, eps_m') points between epochs.

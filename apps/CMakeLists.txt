@@ -20,8 +20,8 @@ target_sources(m3po_cli PRIVATE verify_command.cc)
 target_sources(m3po_cli PRIVATE env_command.cc)
 target_link_libraries(m3po_cli PUBLIC m3po_envs)
 
-# m3po train (agent/trainer.h).
-target_sources(m3po_cli PRIVATE train_command.cc)
+# m3po train (agent/trainer.h) and m3po estimate (a saved run's estimates).
+target_sources(m3po_cli PRIVATE train_command.cc estimate_command.cc)
 target_link_libraries(m3po_cli PUBLIC m3po_agent)
 
 add_executable(m3po m3po.cc)

@@ -23,6 +23,7 @@ int RunChooseK(const Args& args);
 int RunTrain(const Args& args);
 int RunEnv(const Args& args);
 int RunVerify(const Args& args);
+int RunEstimate(const Args& args);
 int RunPlot(const Args& args);
 int RunSweep(const Args& args);
 

@@ -14,5 +14,6 @@ m3po_add_test(trainer_parts_test
 m3po_add_test(trainer_test SOURCES trainer_test.cc LIBS m3po_agent)
 m3po_add_test(l2a_controller_test SOURCES l2a_controller_test.cc LIBS m3po_agent)
 m3po_add_test(trainer_estimates_test SOURCES trainer_estimates_test.cc LIBS m3po_agent)
+m3po_add_test(policy_age_test SOURCES policy_age_test.cc LIBS m3po_agent m3po_test_support)
 m3po_add_test(trainer_termination_test SOURCES trainer_termination_test.cc LIBS m3po_agent)
 m3po_add_test(trainer_end_to_end_test SOURCES trainer_end_to_end_test.cc LIBS m3po_agent LABELS slow)
