@@ -29,7 +29,9 @@ double TvByQuadrature(double mu, double sigma) {
 
 TEST(UniformPolicyTest, PreTanhDensityIsTheUniformsPushForward) {
   for (double u : {-40.0, -3.0, -0.2, 0.0, 0.7, 5.0}) {
-    if (std::fabs(u) < 20) EXPECT_NEAR(std::exp(LogUniformPreTanhDensity(u)), UniformPreTanh(u), 1e-14);
+    if (std::fabs(u) < 20) {
+      EXPECT_NEAR(std::exp(LogUniformPreTanhDensity(u)), UniformPreTanh(u), 1e-14);
+    }
   }
   // log(sech^2(40) / 2) = log 2 - 80 - 2 log1p(e^-80): stable where tanh rounds to 1.
   EXPECT_NEAR(LogUniformPreTanhDensity(-40.0), std::log(2.0) - 80.0, 1e-12);
