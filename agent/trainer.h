@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <random>
 #include <string>
@@ -70,8 +71,10 @@ class Trainer {
   // A new run in out_dir (created if missing). Refuses a directory that
   // CheckFreshRunDirectory refuses. Writes out_dir/config.ini.
   Trainer(const TrainerSettings& settings, const std::string& out_dir);
-  // Continues the run in dir from dir/checkpoint.bin, with its settings.
-  static std::unique_ptr<Trainer> Resume(const std::string& dir);
+  // Continues the run in dir from dir/checkpoint.bin, with its settings, on
+  // `threads` threads if given (results do not depend on it; later
+  // checkpoints record it, config.ini keeps the run's first value).
+  static std::unique_ptr<Trainer> Resume(const std::string& dir, std::optional<int> threads = std::nullopt);
   ~Trainer();
 
   // Runs epochs until settings().epochs are done, or at most max_epochs more

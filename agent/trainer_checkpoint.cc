@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "agent/checkpoint.h"
+#include "agent/result_neutral_settings.h"
 #include "agent/trainer.h"
 #include "common/byte_io.h"
 #include "common/file_io.h"
@@ -41,7 +42,8 @@ struct L2aSection {
 
 // The run directory's config.ini must say what the checkpoint's settings
 // say: a hand-edited or swapped config.ini would otherwise be shown as the
-// run's settings while the checkpoint's are used.
+// run's settings while the checkpoint's are used. The thread count may differ
+// (a resume may change it; the results do not depend on it).
 void CheckConfigAgrees(const std::string& dir, const TrainerSettings& saved) {
   const std::string path = dir + "/config.ini";
   if (!std::filesystem::exists(path)) {
@@ -52,7 +54,7 @@ void CheckConfigAgrees(const std::string& dir, const TrainerSettings& saved) {
   const std::vector<common::IniEntry> a = common::ParseIni(SettingsToIni(config), path);
   const std::vector<common::IniEntry> b = common::ParseIni(SettingsToIni(saved), "checkpoint");
   for (size_t i = 0; i < a.size(); ++i) {
-    if (a[i].value != b[i].value) {
+    if (a[i].value != b[i].value && !IsResultNeutral(a[i].key)) {
       throw std::invalid_argument("--resume " + dir + ": config.ini sets " + a[i].key + " = " + a[i].value +
                                   " but the checkpoint's run has " + b[i].key + " = " + b[i].value +
                                   "; nothing was changed (restore config.ini, or start a new run with --out)");
@@ -62,7 +64,7 @@ void CheckConfigAgrees(const std::string& dir, const TrainerSettings& saved) {
 
 }  // namespace
 
-std::unique_ptr<Trainer> Trainer::Resume(const std::string& dir) {
+std::unique_ptr<Trainer> Trainer::Resume(const std::string& dir, std::optional<int> threads) {
   const std::string path = dir + "/checkpoint.bin";
   if (!std::filesystem::exists(path)) {
     throw std::invalid_argument("--resume " + dir + ": no checkpoint.bin there (was a first epoch completed?)");
@@ -78,6 +80,7 @@ std::unique_ptr<Trainer> Trainer::Resume(const std::string& dir) {
   TrainerSettings settings;
   LoadSettingsIni(r.String(), path + " (settings)", &settings);
   CheckConfigAgrees(dir, settings);
+  if (threads) settings.threads = *threads;  // Validated with the rest by the constructor.
   std::unique_ptr<Trainer> t(new Trainer(settings, dir, true));
   t->LoadCheckpoint();
   return t;

@@ -9,6 +9,7 @@
 #include "agent/l2a_controller.h"
 #include "agent/model/dynamics_ensemble.h"
 #include "agent/model/meta_model.h"
+#include "agent/result_neutral_settings.h"
 #include "agent/policy/sac.h"
 #include "envs/env.h"
 
@@ -41,7 +42,7 @@ struct TrainerLimits {
   static constexpr long kMaxUpdatesPerStep = 1000;         // G; MBPO uses 20-40.
   static constexpr long kMaxModelBuffer = 20000000;        // D_model steps: about 2 GB at ~100 B a step.
   static constexpr long kMaxPasses = 100000;               // Model (and l2a) epochs per refit.
-  static constexpr long kMaxThreads = 1024;
+  static constexpr long kMaxThreads = agent::kMaxThreads;
   static constexpr long kMaxNanFailures = 1000000;
 };
 

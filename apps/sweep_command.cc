@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "agent/result_neutral_settings.h"
 #include "agent/trainer_settings.h"
 #include "apps/cli.h"
 #include "apps/sweep/collect.h"
@@ -27,6 +28,14 @@ namespace {
 
 namespace fs = std::filesystem;
 namespace sw = m3po::sweep;
+
+const char* ThreadsHelp() {
+  static const std::string help = "local: every run's thread count, new or resumed, [0, " +
+                                  std::to_string(m3po::agent::kMaxThreads) +
+                                  "] (0: all cores; results do not depend on it); default: the file's [train] "
+                                  "threads, or a resumed run's own";
+  return help.c_str();
+}
 
 const char* kUsage =
     "m3po sweep plan|run|run-task|collect FILE [options]     m3po sweep <what> --help for its options";
@@ -197,12 +206,14 @@ int RunRun(const Args& args) {
       ("backend", po::value<std::string>()->required(), "local (processes here) or slurm (an sbatch job array)")
       ("jobs", po::value<int>()->default_value(1), "local: runs at once, [1, 256]")
       ("grace", po::value<double>()->default_value(30), "local: seconds the trainers get to stop after Ctrl-C, [0, 3600]")
+      ("threads", po::value<int>(), ThreadsHelp())
       ("dry-run", po::bool_switch(), "slurm: write the script, do not submit it")
       ("sbatch", po::value<std::string>()->default_value("sbatch"), "slurm: the sbatch executable");
   po::variables_map vm;
   const auto pos = FilePositional();
   if (!ParseOrHelp(args, desc,
-                   "m3po sweep run FILE --backend local [--jobs N]  |  m3po sweep run FILE --backend slurm [--dry-run]",
+                   "m3po sweep run FILE --backend local [--jobs N] [--threads T]  |  m3po sweep run FILE --backend slurm "
+                   "[--dry-run]",
                    vm, std::cout, &pos)) {
     return 0;
   }
@@ -216,11 +227,15 @@ int RunRun(const Args& args) {
     sw::LocalSettings s;
     s.jobs = vm["jobs"].as<int>();
     s.grace_seconds = vm["grace"].as<double>();
+    if (vm.count("threads")) s.threads = vm["threads"].as<int>();
     s.trainer = l.trainer;
     std::cout << "trainer: " << l.trainer << "\noutput root: " << l.sweep.out << "\n";
     return Summarise(sw::RunLocal(l.sweep, l.runs, s, std::cout));
   }
   if (!vm["jobs"].defaulted()) throw std::invalid_argument("--jobs is for --backend local (Slurm: [slurm] max_parallel)");
+  if (vm.count("threads")) {
+    throw std::invalid_argument("--threads is for --backend local (Slurm: threads in [train], cpus_per_task in [slurm])");
+  }
   const sw::Triage triage = sw::TriageRuns(l.runs, l.sweep.epochs, std::cout);
   if (triage.conflicts) {
     throw std::runtime_error(std::to_string(triage.conflicts) + " run folder(s) conflict with " + l.sweep_path);
@@ -255,10 +270,11 @@ int RunTask(const Args& args) {
   po::options_description desc = CommonOptions();
   desc.add_options()
       ("index", po::value<int>(), "the run's grid index (m3po sweep plan)")
-      ("run", po::value<std::string>(), "the run's name (m3po sweep plan); the Slurm script passes this");
+      ("run", po::value<std::string>(), "the run's name (m3po sweep plan); the Slurm script passes this")
+      ("threads", po::value<int>(), ThreadsHelp());
   po::variables_map vm;
   const auto pos = FilePositional();
-  if (!ParseOrHelp(args, desc, "m3po sweep run-task FILE (--index I | --run NAME) [--root DIR] [--trainer PATH]", vm,
+  if (!ParseOrHelp(args, desc, "m3po sweep run-task FILE (--index I | --run NAME) [--root DIR] [--trainer PATH] [--threads T]", vm,
                    std::cout, &pos)) {
     return 0;
   }
@@ -277,6 +293,7 @@ int RunTask(const Args& args) {
   }
   sw::LocalSettings s;
   s.trainer = l.trainer;
+  if (vm.count("threads")) s.threads = vm["threads"].as<int>();
   return Summarise(sw::RunLocal(l.sweep, {*run}, s, std::cout));
 }
 

@@ -4,10 +4,12 @@
 #include <unistd.h>
 
 #include <map>
+#include <optional>
 #include <iostream>
 #include <stdexcept>
 #include <string>
 
+#include "agent/result_neutral_settings.h"
 #include "agent/trainer.h"
 #include "agent/trainer_settings.h"
 #include "apps/cli.h"
@@ -53,7 +55,7 @@ int RunTrain(const Args& args) {
   po::variables_map vm;
   if (!ParseOrHelp(args, desc,
                    "m3po train --env NAME --algo m3po|m2po|pearl-rnn|pearl-vanilla|sac|mbpo|l2a [--k-schedule S] [--epochs N] [--seed S] "
-                   "[--config FILE] --out DIR\n       m3po train --resume DIR",
+                   "[--config FILE] --out DIR\n       m3po train --resume DIR [--threads N]",
                    vm, std::cout)) {
     return 0;
   }
@@ -66,12 +68,22 @@ int RunTrain(const Args& args) {
       if (vm.count(opt)) throw std::invalid_argument(std::string("--resume takes its settings from the checkpoint; drop --") + opt);
     }
     a::TrainerSettings probe;
+    std::optional<int> threads;
     a::VisitSettings(probe, [&](const char* name, auto&, const char*) {
-      if (vm.count(name)) {
+      if (!vm.count(name)) return;
+      if (!a::IsResultNeutral(name)) {
         throw std::invalid_argument(std::string("--resume takes its settings from the checkpoint; drop --") + name);
       }
     });
-    trainer = a::Trainer::Resume(dir);
+    if (vm.count("threads")) {
+      try {
+        a::ApplySetting("threads", vm["threads"].as<std::string>(), &probe);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string("--") + e.what());
+      }
+      threads = probe.threads;
+    }
+    trainer = a::Trainer::Resume(dir, threads);
     PrintStart(*trainer, dir, true);
   } else {
     if (!vm.count("out")) throw std::invalid_argument("--out DIR is required (or --resume DIR)");

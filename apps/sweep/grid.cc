@@ -57,23 +57,32 @@ const Run& FindRun(const std::vector<Run>& runs, const std::string& name, const 
   throw std::invalid_argument(sweep_path + ": no run named '" + name + "' in this sweep (m3po sweep plan lists them)");
 }
 
-std::vector<std::string> TrainArgs(const SweepFile& sweep, const Run& run, bool resume) {
-  if (resume) return {"train", "--resume", run.dir};
-  std::vector<std::string> a = {"train", "--env", run.env, "--algo", run.algo};
-  if (!run.k_schedule.empty()) {
-    a.push_back("--k-schedule");
-    a.push_back(run.k_schedule);
+std::vector<std::string> TrainArgs(const SweepFile& sweep, const Run& run, bool resume, std::optional<int> threads) {
+  std::vector<std::string> a;
+  if (resume) {
+    a = {"train", "--resume", run.dir};
+  } else {
+    a = {"train", "--env", run.env, "--algo", run.algo};
+    if (!run.k_schedule.empty()) {
+      a.push_back("--k-schedule");
+      a.push_back(run.k_schedule);
+    }
+    for (const std::string& s : {std::string("--seed"), std::to_string(run.seed), std::string("--epochs"),
+                                 std::to_string(sweep.epochs)}) {
+      a.push_back(s);
+    }
+    for (const auto& [key, value] : sweep.train_flags) {
+      if (threads && key == "threads") continue;
+      a.push_back("--" + key);
+      a.push_back(value);
+    }
+    a.push_back("--out");
+    a.push_back(run.dir);
   }
-  for (const std::string& s : {std::string("--seed"), std::to_string(run.seed), std::string("--epochs"),
-                               std::to_string(sweep.epochs)}) {
-    a.push_back(s);
+  if (threads) {
+    a.push_back("--threads");
+    a.push_back(std::to_string(*threads));
   }
-  for (const auto& [key, value] : sweep.train_flags) {
-    a.push_back("--" + key);
-    a.push_back(value);
-  }
-  a.push_back("--out");
-  a.push_back(run.dir);
   return a;
 }
 

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,8 +49,10 @@ const Run& FindRun(const std::vector<Run>& runs, const std::string& name, const 
 // Arguments after the trainer executable: a fresh run is
 //   train --env E --algo A --k-schedule K --seed S --epochs N [--key value]... --out DIR
 // (the [train] flags in file order; no --k-schedule for pearl); a resumed one is `train --resume DIR`,
-// which restores every setting from the run's checkpoint.
-std::vector<std::string> TrainArgs(const SweepFile& sweep, const Run& run, bool resume);
+// which restores every setting from the run's checkpoint. With `threads`, both
+// end in `--threads N` (in place of any [train] threads): results do not depend on it.
+std::vector<std::string> TrainArgs(const SweepFile& sweep, const Run& run, bool resume,
+                                   std::optional<int> threads = std::nullopt);
 
 // args joined with spaces, each quoted for /bin/sh when it needs it.
 std::string ShellJoin(const std::vector<std::string>& args);

@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "agent/result_neutral_settings.h"
 #include "apps/sweep/run_status.h"
 #include "common/file_io.h"
 
@@ -114,6 +115,10 @@ void LocalSettings::Validate() const {
   if (jobs < 1 || jobs > 256) throw std::invalid_argument("jobs must be in [1, 256], got " + std::to_string(jobs));
   if (trainer.empty()) throw std::invalid_argument("trainer: an executable is required");
   if (!(grace_seconds >= 0 && grace_seconds <= 3600)) throw std::invalid_argument("grace_seconds must be in [0, 3600]");
+  if (threads && (*threads < 0 || *threads > agent::kMaxThreads)) {
+    throw std::invalid_argument("threads must be in [0, " + std::to_string(agent::kMaxThreads) + "], got " +
+                                std::to_string(*threads));
+  }
 }
 
 std::string SelfExecutable() { return fs::read_symlink("/proc/self/exe").string(); }
@@ -158,7 +163,7 @@ LocalReport RunLocal(const SweepFile& sweep, const std::vector<Run>& runs, const
       const auto [run, resume] = todo.front();
       todo.pop_front();
       fs::create_directories(run->dir);
-      const std::vector<std::string> args = TrainArgs(sweep, *run, resume);
+      const std::vector<std::string> args = TrainArgs(sweep, *run, resume, settings.threads);
       const std::string log_path = (fs::path(run->dir) / kLogFile).string();
       {
         std::ofstream header(log_path, std::ios::app);

@@ -3,6 +3,7 @@
 // to train.log there. Finished runs are skipped, interrupted ones resumed.
 #pragma once
 
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -16,6 +17,9 @@ struct LocalSettings {
   int jobs = 1;           // Runs at once, in [1, 256]; each trainer uses one core (plus OpenMP in model fits).
   std::string trainer;    // Trainer executable, called as `trainer train ...`. Required.
   double grace_seconds = 30;  // After SIGINT/SIGTERM: how long the trainers get to stop before SIGKILL, in [0, 3600].
+  // Every trainer's thread count, new or resumed, in [0, agent::kMaxThreads] (0: all cores);
+  // unset: the sweep's [train] threads, or a resumed run's own. Results do not depend on it.
+  std::optional<int> threads;
 
   // Throws std::invalid_argument naming the parameter and its range.
   void Validate() const;

@@ -1,10 +1,9 @@
 #include "apps/sweep/run_status.h"
 
-#include <algorithm>
 #include <filesystem>
-#include <iterator>
 #include <stdexcept>
 
+#include "agent/result_neutral_settings.h"
 #include "common/csv.h"
 #include "common/file_io.h"
 #include "common/file_lock.h"
@@ -103,10 +102,7 @@ RunStatus InspectRun(const Run& run, int epochs) {
     int n_differences = 0;
     const std::map<std::string, std::string> found = run.spelling ? run.spelling(kv) : kv;
     for (const auto& [key, value] : run.settings) {
-      if (std::find(std::begin(kResultNeutralSettings), std::end(kResultNeutralSettings), key) !=
-          std::end(kResultNeutralSettings)) {
-        continue;
-      }
+      if (agent::IsResultNeutral(key)) continue;
       const auto it = found.find(key);
       if (it == found.end() || it->second == value) continue;
       if (++n_differences <= 3) {

@@ -46,10 +46,6 @@ struct RunStatus {
 std::map<std::string, std::string> KeyValues(const std::string& text, const std::string& name);
 std::map<std::string, std::string> ReadKeyValues(const std::string& path);
 
-// Settings that do not change a run's results (the trainer gives the same bits
-// on any thread count), so a run folder may differ from the sweep in them.
-inline constexpr const char* kResultNeutralSettings[] = {"threads"};
-
 // A run is finished when its folder holds sweep-done (its trainer exited 0:
 // `m3po train` returns 0 only after its last epoch), or, for runs not made by
 // a sweep, when progress.csv's last row has samples >= epochs x
@@ -58,7 +54,7 @@ inline constexpr const char* kResultNeutralSettings[] = {"threads"};
 // checkpoint.bin and neither of those. Running: a trainer holds run.lock
 // (checked first: a running folder is left alone whatever it holds).
 // With run.settings filled it also conflicts when config.ini has any of those
-// settings at another value (kResultNeutralSettings aside): a folder left by
+// settings at another value (agent::IsResultNeutral ones aside): a folder left by
 // another sweep, an edited sweep file or a build with other defaults is not
 // this run, so it is neither skipped nor resumed. Keys only one side has (a
 // setting added or removed between builds) are not compared.

@@ -170,6 +170,29 @@ TEST(TrainerTest, OneAndTwoThreadsGiveTheSameRun) {
   EXPECT_EQ(WithoutWallTime(pa), WithoutWallTime(m3po::testing::ReadFile(b + "/progress.csv")));
 }
 
+// A run started on one thread may resume on two (a sweep given --threads), and
+// resume again from the checkpoint that records two while config.ini says one.
+TEST(TrainerTest, ResumeOnAnotherThreadCountGivesTheSameRun) {
+  TrainerSettings s = Tiny("m3po");
+  s.threads = 1;
+  const std::string a = TempDir("resume_threads_a"), b = TempDir("resume_threads_b");
+  Trainer(s, a).Run(nullptr);
+  Trainer(s, b).Run(nullptr, 1);
+  EXPECT_THROW(Trainer::Resume(b, -1), std::invalid_argument);
+  {
+    std::unique_ptr<Trainer> t = Trainer::Resume(b, 2);
+    EXPECT_EQ(t->settings().threads, 2);
+    t->Run(nullptr, 1);
+  }
+  std::unique_ptr<Trainer> t = Trainer::Resume(b);
+  EXPECT_EQ(t->settings().threads, 2);
+  t->Run(nullptr);
+  EXPECT_EQ(t->epoch(), 3);
+  EXPECT_EQ(WithoutWallTime(m3po::testing::ReadFile(a + "/progress.csv")),
+            WithoutWallTime(m3po::testing::ReadFile(b + "/progress.csv")));
+  EXPECT_EQ(m3po::testing::ReadFile(a + "/config.ini"), m3po::testing::ReadFile(b + "/config.ini"));
+}
+
 TEST(TrainerTest, DifferentSeedsGiveDifferentRuns) {
   TrainerSettings s = Tiny("pearl");
   s.epochs = 1;

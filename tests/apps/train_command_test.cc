@@ -38,6 +38,14 @@ TEST(TrainCommandTest, TrainsWritesTheRunDirectoryAndResumes) {
   const auto again = RunM3po("train --resume " + d);
   EXPECT_EQ(again.exit_code, 0) << again.err;
   EXPECT_EQ(m3po::testing::ReadFile(d + "/progress.csv"), csv);
+  // The thread count is the one setting a resume may change (results do not depend on it).
+  EXPECT_EQ(RunM3po("train --resume " + d + " --threads 2").exit_code, 0);
+  const auto seed = RunM3po("train --resume " + d + " --seed 4");
+  EXPECT_NE(seed.exit_code, 0);
+  EXPECT_NE(seed.err.find("drop --seed"), std::string::npos) << seed.err;
+  const auto bad = RunM3po("train --resume " + d + " --threads two");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("--threads"), std::string::npos) << bad.err;
   // A config file is read, and flags override it.
   const std::string d2 = Dir("config");
   std::ofstream(d + "/over.ini") << "seed = 9\nepochs = 1\n";

@@ -54,6 +54,15 @@ TEST(GridTest, TrainArgsForFreshAndResumedRuns) {
                                       "--epochs", "5", "--steps-per-epoch", "10", "--eval-episodes", "2", "--out",
                                       "/o/a__m3po__fixed-1__seed1"}));
   EXPECT_EQ(TrainArgs(s, r, true), (std::vector<std::string>{"train", "--resume", "/o/a__m3po__fixed-1__seed1"}));
+  // A thread count for every run, fresh or resumed, in place of the file's.
+  EXPECT_EQ(TrainArgs(s, r, true, 2),
+            (std::vector<std::string>{"train", "--resume", "/o/a__m3po__fixed-1__seed1", "--threads", "2"}));
+  SweepFile with_threads = s;
+  with_threads.train_flags.insert(with_threads.train_flags.begin(), {"threads", "1"});
+  EXPECT_EQ(TrainArgs(with_threads, r, false, 0),
+            (std::vector<std::string>{"train", "--env", "a", "--algo", "m3po", "--k-schedule", "fixed:1", "--seed", "1",
+                                      "--epochs", "5", "--steps-per-epoch", "10", "--eval-episodes", "2", "--out",
+                                      "/o/a__m3po__fixed-1__seed1", "--threads", "0"}));
   // pearl: no --k-schedule (the trainer refuses one; it has no model rollouts).
   const sweep::Run p = ExpandGrid(s)[3];
   ASSERT_EQ(p.algo, "pearl");

@@ -93,6 +93,28 @@ TEST(LocalRunnerTest, CrashedRunIsRecordedThenResumed) {
   }
 }
 
+// --threads reaches every trainer, fresh (in place of the file's threads) or resumed.
+TEST(LocalRunnerTest, ThreadsReachFreshAndResumedTrainers) {
+  Fixture f(testing::SmallSweep("0", 4) + "threads = 1\n");
+  LocalSettings s = Settings(1);
+  s.threads = 3;
+  ::setenv("FAKE_TRAINER_EXIT_AFTER", "2", 1);
+  std::ostringstream log;
+  RunLocal(f.sweep, f.runs, s, log);
+  ::unsetenv("FAKE_TRAINER_EXIT_AFTER");
+  s.threads = 2;
+  std::ostringstream log2;
+  EXPECT_EQ(RunLocal(f.sweep, f.runs, s, log2).finished, 2) << log2.str();
+  for (const sweep::Run& run : f.runs) {
+    const std::string train_log = run.dir + "/train.log";
+    EXPECT_EQ(testing::CountLines(train_log, "--threads 3"), 1);
+    EXPECT_EQ(testing::CountLines(train_log, "--threads 1"), 0);
+    EXPECT_EQ(testing::CountLines(train_log, "--resume " + run.dir + " --threads 2"), 1);
+    EXPECT_EQ(ReadKeyValues(run.dir + "/config.ini").at("threads"), "3");
+    EXPECT_EQ(Epochs(run), (std::vector<long>{0, 1, 2, 3}));
+  }
+}
+
 TEST(LocalRunnerTest, TrainerErrorsAreFailures) {
   // The fake trainer rejects a flag without a value; the runner reports it and goes on.
   Fixture f(testing::SmallSweep("0", 2));
@@ -122,6 +144,11 @@ TEST(LocalRunnerTest, SettingsAreValidated) {
   EXPECT_THROW(RunLocal(f.sweep, f.runs, Settings(0), log), std::invalid_argument);
   EXPECT_THROW(RunLocal(f.sweep, f.runs, Settings(257), log), std::invalid_argument);
   LocalSettings s = Settings(1);
+  s.threads = -1;
+  EXPECT_THROW(RunLocal(f.sweep, f.runs, s, log), std::invalid_argument);
+  s.threads = 1025;
+  EXPECT_THROW(RunLocal(f.sweep, f.runs, s, log), std::invalid_argument);
+  s.threads = std::nullopt;
   s.trainer = f.dir / "missing";
   EXPECT_THROW(RunLocal(f.sweep, f.runs, s, log), std::runtime_error);
   EXPECT_FALSE(SelfExecutable().empty());

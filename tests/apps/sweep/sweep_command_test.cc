@@ -58,6 +58,12 @@ TEST(SweepCliTest, BadFilesAndFlagsExitNonZeroNamingTheLine) {
   r = RunM3po("sweep run " + dir / "s.ini" + " --backend local --jobs 0" + Fake());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_TRUE(Has(r.err, "jobs must be in [1, 256]")) << r.err;
+  r = RunM3po("sweep run " + dir / "s.ini" + " --backend local --threads 1025" + Fake());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(Has(r.err, "threads must be in [0, 1024], got 1025")) << r.err;
+  r = RunM3po("sweep run " + dir / "s.ini" + " --backend slurm --dry-run --threads 2" + Fake());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(Has(r.err, "--threads is for --backend local")) << r.err;
   r = RunM3po("sweep frobnicate " + dir / "s.ini");
   EXPECT_EQ(r.exit_code, 1);
   r = RunM3po("sweep");
@@ -129,8 +135,9 @@ TEST(SweepCliTest, RunTaskRunsOneRunByIndexOrName) {
   testing::WriteText(dir / "s.ini", testing::SmallSweep("0 1", 2));
   auto r = RunM3po("sweep run-task " + dir / "s.ini" + " --index 1" + Fake());
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  r = RunM3po("sweep run-task " + dir / "s.ini" + " --run point-mass__pearl__none__seed1" + Fake());
+  r = RunM3po("sweep run-task " + dir / "s.ini" + " --run point-mass__pearl__none__seed1 --threads 2" + Fake());
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(ReadKeyValues(dir / "runs/point-mass__pearl__none__seed1/config.ini").at("threads"), "2");
   r = RunM3po("sweep plan " + dir / "s.ini" + Fake());
   EXPECT_TRUE(Has(r.out, "finished 2, interrupted 0, not started 2")) << r.out;
   EXPECT_TRUE(Has(r.out, "   1  finished    point-mass__m3po__fixed-1__seed1")) << r.out;
