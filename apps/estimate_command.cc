@@ -49,9 +49,11 @@ std::string Num(double x) {
 int RunPolicyAge(const Args& args) {
   po::options_description desc("estimate policy-age");
   const a::PolicyAgeSettings defaults;
+  std::string default_edges;
+  for (long e : defaults.edges) default_edges += (default_edges.empty() ? "" : ",") + std::to_string(e);
   desc.add_options()
       ("run", po::value<std::string>(), "run folder (config.ini, checkpoint.bin) of m3po, m2po or mbpo")
-      ("edges", po::value<std::string>()->default_value("10,100,1000,10000"),
+      ("edges", po::value<std::string>()->default_value(default_edges),
        "age edges in steps, increasing: pi_phi's steps fall in [1, e1), [e1, e2), ..., [e_last, oldest]")
       ("histories", po::value<int>()->default_value(defaults.histories),
        "steps measured per row (drawn with replacement; a row with fewer uses each once)")
