@@ -2,9 +2,13 @@
 #include "common/number_format.h"
 #include "common/text.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <iomanip>
+#include <iostream>
 #include <sstream>
+#include <stdexcept>
 
 namespace m3po::apps {
 
@@ -25,6 +29,26 @@ bool ParseOrHelp(const Args& args, const po::options_description& desc, const st
   }
   po::notify(vm);
   return true;
+}
+
+int RunAction(const std::string& command, const std::string& usage, const std::vector<Command>& actions,
+              const Args& args) {
+  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
+    std::ostream& out = args.empty() ? std::cerr : std::cout;
+    size_t width = 0;
+    for (const Command& a : actions) width = std::max(width, std::string(a.name).size());
+    out << "usage: " << usage << "\n\n";
+    for (const Command& a : actions) {
+      out << "  " << std::left << std::setw(static_cast<int>(width + 2)) << a.name << a.summary << "\n";
+    }
+    return args.empty() ? 2 : 0;
+  }
+  std::string names;
+  for (const Command& a : actions) {
+    if (args[0] == a.name) return a.run(Args(args.begin() + 1, args.end()));
+    names += (names.empty() ? "" : ", ") + std::string(a.name);
+  }
+  throw std::invalid_argument("unknown " + command + " action '" + args[0] + "' (" + names + ")");
 }
 
 void validate(boost::any& out, const std::vector<std::string>& values, Seed*, int) {

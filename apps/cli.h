@@ -23,6 +23,12 @@ bool ParseOrHelp(const Args& args, const po::options_description& desc, const st
                  po::variables_map& vm, std::ostream& out,
                  const po::positional_options_description* positional = nullptr);
 
+// A command made of actions (`m3po env list`, `m3po plot curves`, ...): runs the action named by
+// args[0] on the arguments after it. No arguments prints usage and the actions to stderr (exit 2),
+// --help prints them to stdout (exit 0); an unknown name throws, listing the actions.
+int RunAction(const std::string& command, const std::string& usage, const std::vector<Command>& actions,
+              const Args& args);
+
 // A seed flag's value: a decimal integer in [0, 2^64), read strictly (Boost's
 // own reading of an unsigned type turns "-1" into 2^64 - 1).
 struct Seed {

@@ -74,7 +74,8 @@ std::string NameFrom(const po::variables_map& vm) {
   return vm["name"].as<std::string>();
 }
 
-int RunList() {
+int RunList(const Args& args) {
+  if (!args.empty()) throw std::invalid_argument("env list takes no arguments (got '" + args[0] + "')");
   for (const std::string& n : e::EnvNames()) std::cout << n << "\n";
   return 0;
 }
@@ -285,16 +286,13 @@ int RunRender(const Args& args) {
 }  // namespace
 
 int RunEnv(const Args& args) {
-  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
-    (args.empty() ? std::cerr : std::cout) << "usage: " << kUsage << "\n";
-    return args.empty() ? 2 : 0;
-  }
-  const Args rest(args.begin() + 1, args.end());
-  if (args[0] == "list") return RunList();
-  if (args[0] == "info") return RunInfo(rest);
-  if (args[0] == "rollout") return RunRollout(rest);
-  if (args[0] == "render") return RunRender(rest);
-  throw std::invalid_argument("unknown env action '" + args[0] + "' (list, info, rollout, render)");
+  static const std::vector<Command> kActions = {
+      {"list", "the environments' names", RunList},
+      {"info", "one environment: its model, task distribution, reference and deviations", RunInfo},
+      {"rollout", "episodes under a random or zero policy, with their returns", RunRollout},
+      {"render", "an episode's frames as PNG files", RunRender},
+  };
+  return RunAction("env", kUsage, kActions, args);
 }
 
 }  // namespace m3po::apps

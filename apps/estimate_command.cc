@@ -139,12 +139,10 @@ int RunPolicyAge(const Args& args) {
 }  // namespace
 
 int RunEstimate(const Args& args) {
-  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
-    (args.empty() ? std::cerr : std::cout) << "usage: " << kUsage << "\n";
-    return args.empty() ? 2 : 0;
-  }
-  if (args[0] == "policy-age") return RunPolicyAge(Args(args.begin() + 1, args.end()));
-  throw std::invalid_argument("unknown estimate action '" + args[0] + "' (policy-age)");
+  static const std::vector<Command> kActions = {
+      {"policy-age", "eps_pi by the age of the policy that collected each D_env step", RunPolicyAge},
+  };
+  return RunAction("estimate", kUsage, kActions, args);
 }
 
 }  // namespace m3po::apps

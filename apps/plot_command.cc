@@ -374,23 +374,14 @@ int RunStudy(const Args& args) {
 }  // namespace
 
 int RunPlot(const Args& args) {
-  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
-    std::cout << "usage: " << kUsage << "\n\n"
-              << "  contour   C over k and eps_m (or eps_m') with the argmin-k curve (the paper's Figure 5)\n"
-              << "  bound     C against eps_m with eps_pi = 1 - eps_m (the paper's Figure 9)\n"
-              << "  compare   the published, series and tight forms of a theorem against k\n"
-              << "  curves    mean and std across seeds of a metric against samples, from progress.csv logs\n"
-              << "  study     an estimate at every resolution of the estimator study, from estimates-study.csv logs\n";
-    if (args.empty()) return 2;
-    return 0;
-  }
-  const Args rest(args.begin() + 1, args.end());
-  if (args[0] == "contour") return RunContour(rest);
-  if (args[0] == "bound") return RunBound(rest);
-  if (args[0] == "compare") return RunCompare(rest);
-  if (args[0] == "curves") return RunCurves(rest);
-  if (args[0] == "study") return RunStudy(rest);
-  throw std::invalid_argument("unknown plot '" + args[0] + "'; expected contour, bound, compare, curves or study");
+  static const std::vector<Command> kActions = {
+      {"contour", "C over k and eps_m (or eps_m') with the argmin-k curve (the paper's Figure 5)", RunContour},
+      {"bound", "C against eps_m with eps_pi = 1 - eps_m (the paper's Figure 9)", RunBound},
+      {"compare", "the published, series and tight forms of a theorem against k", RunCompare},
+      {"curves", "mean and std across seeds of a metric against samples, from progress.csv logs", RunCurves},
+      {"study", "an estimate at every resolution of the estimator study, from estimates-study.csv logs", RunStudy},
+  };
+  return RunAction("plot", kUsage, kActions, args);
 }
 
 }  // namespace m3po::apps

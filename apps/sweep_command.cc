@@ -355,21 +355,13 @@ int RunCollect(const Args& args) {
 }  // namespace
 
 int RunSweep(const Args& args) {
-  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
-    (args.empty() ? std::cerr : std::cout)
-        << "usage: " << kUsage
-        << "\n\n  plan      list the runs and their state (finished, interrupted, not started)"
-           "\n  run       run the unfinished runs: --backend local [--jobs N], or --backend slurm [--dry-run]"
-           "\n  run-task  one run (what each Slurm array task calls)"
-           "\n  collect   every run's progress.csv in one table, and the comparison curves\n";
-    return args.empty() ? 2 : 0;
-  }
-  const Args rest(args.begin() + 1, args.end());
-  if (args[0] == "plan") return RunPlan(rest);
-  if (args[0] == "run") return RunRun(rest);
-  if (args[0] == "run-task") return RunTask(rest);
-  if (args[0] == "collect") return RunCollect(rest);
-  throw std::invalid_argument("unknown sweep command '" + args[0] + "' (plan, run, run-task, collect)");
+  static const std::vector<Command> kActions = {
+      {"plan", "list the runs and their state (finished, interrupted, not started)", RunPlan},
+      {"run", "run the unfinished runs: --backend local [--jobs N], or --backend slurm [--dry-run]", RunRun},
+      {"run-task", "one run (what each Slurm array task calls)", RunTask},
+      {"collect", "every run's progress.csv in one table, and the comparison curves", RunCollect},
+  };
+  return RunAction("sweep", kUsage, kActions, args);
 }
 
 }  // namespace m3po::apps

@@ -8,3 +8,4 @@ add_test(NAME ResumeSoak.TenKillsGiveTheUninterruptedProgress
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/resume-soak.sh $<TARGET_FILE:m3po> 10 1)
 set_tests_properties(ResumeSoak.TenKillsGiveTheUninterruptedProgress PROPERTIES LABELS slow TIMEOUT 300)
 add_subdirectory(sweep)  # apps/sweep
+m3po_add_test(actions_cli_test SOURCES actions_test.cc LIBS m3po_cli_test_support)

@@ -139,7 +139,7 @@ TEST(PlotCommandTest, BadArgumentsNameTheParameter) {
       {"plot contour --theorem 2 --width 5" + out, "width"},
       {"plot compare --theorem 3 --gamma 0.9 --eps-pi 0.2" + out, "--eps-m-prime is required"},
       {"plot curves --runs " + kLogs + "m3po_s0 --metric loss" + out, "metric must be one of"},
-      {"plot histogram" + out, "unknown plot 'histogram'"},
+      {"plot histogram" + out, "unknown plot action 'histogram'"},
   };
   for (const auto& c : cases) {
     const CommandResult r = RunM3po(c.args);
