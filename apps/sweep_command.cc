@@ -323,15 +323,21 @@ int RunCollect(const Args& args) {
   desc.add_options()
       ("out", po::value<std::string>()->required(), "folder for progress.csv (all runs) and the figures")
       ("no-plots", po::bool_switch(), "write the table only")
+      ("last", po::value<int>(), "the summary's lastN columns average each run's last N evaluations "
+                                 "(default: the file's [collect] last, else 2)")
       ("width", po::value<int>()->default_value(800), "image width in pixels, [100, 10000]")
       ("height", po::value<int>()->default_value(600), "image height in pixels, [100, 10000]")
       ("gnuplot", po::value<std::string>()->default_value("gnuplot"), "gnuplot executable (name on PATH, or a path)");
   po::variables_map vm;
   const auto pos = FilePositional();
-  if (!ParseOrHelp(args, desc, "m3po sweep collect FILE --out DIR [--root DIR] [--no-plots]", vm, std::cout, &pos)) {
+  if (!ParseOrHelp(args, desc, "m3po sweep collect FILE --out DIR [--root DIR] [--last N] [--no-plots]", vm, std::cout, &pos)) {
     return 0;
   }
-  const Loaded l = Load(vm);
+  Loaded l = Load(vm);
+  if (vm.count("last")) {
+    l.sweep.last = vm["last"].as<int>();
+    if (l.sweep.last < 1) throw std::invalid_argument("--last: " + std::to_string(l.sweep.last) + ", expected at least 1");
+  }
   sw::CollectSettings s;
   s.out_dir = vm["out"].as<std::string>();
   s.draw = !vm["no-plots"].as<bool>();

@@ -81,33 +81,40 @@ size_t LastRowAt(const std::vector<plots::ProgressRow>& rows, long samples) {
   return at;
 }
 
-// return_mean of row `at` averaged with the previous evaluation's (the last
-// earlier row with fewer samples), or alone when there is none.
-double LastTwoReturn(const std::vector<plots::ProgressRow>& rows, size_t at) {
-  for (size_t i = at; i-- > 0;) {
-    if (rows[i].samples < rows[at].samples) return 0.5 * (rows[i].return_mean + rows[at].return_mean);
+// return_mean averaged over row `at` and the `last` - 1 evaluations before it,
+// each the last row of its samples value (walking back, the first row with
+// fewer samples than the one taken before), or over as many as there are.
+double LastReturns(const std::vector<plots::ProgressRow>& rows, size_t at, int last) {
+  double sum = rows[at].return_mean;
+  int n = 1;
+  long samples = rows[at].samples;
+  for (size_t i = at; i-- > 0 && n < last;) {
+    if (rows[i].samples >= samples) continue;
+    sum += rows[i].return_mean;
+    samples = rows[i].samples;
+    ++n;
   }
-  return rows[at].return_mean;
+  return sum / n;
 }
 
 SummaryRow SummariseGroup(const std::vector<const RunRows*>& group, long samples,
-                          const std::vector<plots::Metric>& metrics) {
+                          const std::vector<plots::Metric>& metrics, int last) {
   SummaryRow s;
   s.env = group.front()->run.env;
   s.algo = group.front()->run.algo;
   s.k_schedule = KColumn(group.front()->run);
   s.samples = samples;
   s.n = static_cast<int>(group.size());
-  std::vector<double> finals, last2s;
+  std::vector<double> finals, lasts;
   std::vector<std::vector<double>> metric_values(metrics.size());
   for (const RunRows* run : group) {
     const size_t at = LastRowAt(run->rows, samples);
     finals.push_back(run->rows[at].return_mean);
-    last2s.push_back(LastTwoReturn(run->rows, at));
+    lasts.push_back(LastReturns(run->rows, at, last));
     for (size_t m = 0; m < metrics.size(); ++m) metric_values[m].push_back(plots::ValueOf(run->rows[at], metrics[m]));
   }
   std::tie(s.final_mean, s.final_std) = MeanAndStd(finals);
-  std::tie(s.last2_mean, s.last2_std) = MeanAndStd(last2s);
+  std::tie(s.last_mean, s.last_std) = MeanAndStd(lasts);
   for (const std::vector<double>& values : metric_values) s.metric_means.push_back(NanMean(values));
   return s;
 }
@@ -138,8 +145,11 @@ std::string CurveLabel(const SweepFile& sweep, const Run& run) {
   return run.algo + " " + k;
 }
 
-Summary SummariseFinalResults(const std::vector<RunRows>& runs, const std::vector<std::string>& metrics) {
+Summary SummariseFinalResults(const std::vector<RunRows>& runs, const std::vector<std::string>& metrics,
+                              int last) {
+  if (last < 1) throw std::invalid_argument("last: " + std::to_string(last) + " evaluations, expected at least 1");
   Summary summary;
+  summary.last = last;
   std::vector<plots::Metric> parsed;
   for (const std::string& m : metrics) {
     const plots::Metric metric = plots::ParseMetric(m);
@@ -164,19 +174,20 @@ Summary SummariseFinalResults(const std::vector<RunRows>& runs, const std::vecto
                               std::to_string(group.size()) + " runs share no samples value; left out");
       continue;
     }
-    summary.groups.push_back(SummariseGroup(group, samples, parsed));
+    summary.groups.push_back(SummariseGroup(group, samples, parsed, last));
   }
   return summary;
 }
 
 std::vector<std::vector<std::string>> SummaryCells(const Summary& summary,
                                                    const std::function<std::string(double)>& number) {
+  const std::string last = "last" + std::to_string(summary.last);
   std::vector<std::vector<std::string>> cells = {
-      {"env", "algo", "k_schedule", "samples", "n", "final_mean", "final_std", "last2_mean", "last2_std"}};
+      {"env", "algo", "k_schedule", "samples", "n", "final_mean", "final_std", last + "_mean", last + "_std"}};
   for (const std::string& m : summary.metrics) cells[0].push_back(m + "_mean");
   for (const SummaryRow& g : summary.groups) {
     cells.push_back({g.env, g.algo, g.k_schedule, std::to_string(g.samples), std::to_string(g.n),
-                     number(g.final_mean), number(g.final_std), number(g.last2_mean), number(g.last2_std)});
+                     number(g.final_mean), number(g.final_std), number(g.last_mean), number(g.last_std)});
     for (double v : g.metric_means) cells.back().push_back(number(v));
   }
   return cells;
@@ -251,7 +262,7 @@ CollectReport Collect(const SweepFile& sweep, const std::vector<Run>& runs, cons
   // The summary, before the figures: it needs no gnuplot, so a drawing error cannot cost it.
   std::vector<RunRows> collected;
   for (const Loaded& l : loaded) collected.push_back({*l.run, l.rows});
-  report.summary = SummariseFinalResults(collected, sweep.metrics);
+  report.summary = SummariseFinalResults(collected, sweep.metrics, sweep.last);
   report.notes = report.summary.notes;
   report.written.push_back(WriteSummary(report.summary, settings.out_dir));
   if (!settings.draw) return report;

@@ -33,14 +33,15 @@ struct SummaryRow {
   // return_mean of each run's last row at `samples`, across runs: mean and
   // sample standard deviation (nan for one run).
   double final_mean = 0.0, final_std = 0.0;
-  // The same of each run's average over that row and its previous evaluation
-  // (that row alone when it is the run's first): less noisy than one evaluation.
-  double last2_mean = 0.0, last2_std = 0.0;
+  // The same of each run's average over its last Summary::last evaluations up
+  // to that row (fewer when it has fewer): less noisy than one evaluation.
+  double last_mean = 0.0, last_std = 0.0;
   std::vector<double> metric_means;  // Per Summary::metrics, at that row: mean over the runs that measured it, else nan.
 };
 
 struct Summary {
   std::vector<std::string> metrics;  // The sweep's metrics other than return.
+  int last = 2;                      // Evaluations averaged by SummaryRow::last_mean.
   std::vector<SummaryRow> groups;    // In grid order of their first runs.
   std::vector<std::string> notes;    // Groups left out, and why.
 };
@@ -55,13 +56,14 @@ struct RunRows {
 // crashed or unfinished run is summarised at the budget all its runs
 // reached. A group whose runs share no samples value is noted, not
 // summarised. metrics are plots::ParseMetric names; "return" is skipped (it
-// has its own columns).
-Summary SummariseFinalResults(const std::vector<RunRows>& runs, const std::vector<std::string>& metrics);
+// has its own columns). last >= 1: the evaluations SummaryRow::last_mean averages.
+Summary SummariseFinalResults(const std::vector<RunRows>& runs, const std::vector<std::string>& metrics,
+                              int last);
 
 // The header and one row per group of the summary, each number written by
 // `number` (common::FormatNumber for summary.csv, fewer digits on a screen).
 // Columns: env, algo, k_schedule, samples, n, final_mean, final_std,
-// last2_mean, last2_std, then METRIC_mean per Summary::metrics.
+// lastN_mean, lastN_std (N = Summary::last), then METRIC_mean per Summary::metrics.
 std::vector<std::vector<std::string>> SummaryCells(const Summary& summary,
                                                    const std::function<std::string(double)>& number);
 

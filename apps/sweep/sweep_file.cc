@@ -154,6 +154,7 @@ void SweepFile::Validate() const {
     throw std::invalid_argument(where + "[slurm] max_parallel must be in [0, 100000]");
   }
   if (metrics.empty()) throw std::invalid_argument(where + "[collect] metrics needs at least one metric");
+  if (last < 1 || last > 1000000) throw std::invalid_argument(where + "[collect] last must be in [1, 1000000]");
 }
 
 SweepFile ParseSweepFile(const std::string& text, const std::string& path) {
@@ -254,8 +255,10 @@ SweepFile ParseSweepFile(const std::string& text, const std::string& path) {
             throw std::invalid_argument(at + e.what());
           }
         }
+      } else if (key == "last") {
+        f.last = ParseInt(value, at, 1, 1000000);
       } else {
-        throw std::invalid_argument(where + "unknown key '" + key + "' in [collect] (metrics)");
+        throw std::invalid_argument(where + "unknown key '" + key + "' in [collect] (metrics, last)");
       }
     }
   }

@@ -49,6 +49,9 @@ struct SweepFile {
   // [collect]: the progress.csv metrics `m3po sweep collect` draws
   // (plots::ParseMetric names). Default: return.
   std::vector<std::string> metrics = {"return"};
+  // [collect] last: the summary's lastN columns average each run's last N
+  // evaluations, in [1, 1000000] (the epochs' bound). Default 2.
+  int last = 2;
 
   // Throws std::invalid_argument naming the file and the field.
   void Validate() const;

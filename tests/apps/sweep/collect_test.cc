@@ -143,7 +143,7 @@ RunRows Rows(const std::string& algo, long seed, std::vector<plots::ProgressRow>
 TEST(CollectTest, SummaryOfTwoSeedsByHand) {
   const Summary s = SummariseFinalResults({Rows("m3po", 0, {Row(100, 4, 0.1, 1), Row(200, 10, 0.2, 3)}),
                                            Rows("m3po", 1, {Row(100, 8, 0.3, 1), Row(200, 20, kNan, 5)})},
-                                          {"return", "eps_m", "k"});
+                                          {"return", "eps_m", "k"}, 2);
   EXPECT_EQ(s.metrics, (std::vector<std::string>{"eps_m", "k"}));
   ASSERT_EQ(s.groups.size(), 1u);
   const SummaryRow& g = s.groups[0];
@@ -153,8 +153,8 @@ TEST(CollectTest, SummaryOfTwoSeedsByHand) {
   EXPECT_DOUBLE_EQ(g.final_mean, 15.0);
   EXPECT_NEAR(g.final_std, 7.0710678118654755, 1e-12);
   // Each run's last two evaluations: (4 + 10) / 2 = 7 and (8 + 20) / 2 = 14.
-  EXPECT_DOUBLE_EQ(g.last2_mean, 10.5);
-  EXPECT_NEAR(g.last2_std, 7.0 / std::sqrt(2.0), 1e-12);
+  EXPECT_DOUBLE_EQ(g.last_mean, 10.5);
+  EXPECT_NEAR(g.last_std, 7.0 / std::sqrt(2.0), 1e-12);
   // eps_m: seed 1's nan is skipped, not read as 0.
   ASSERT_EQ(g.metric_means.size(), 2u);
   EXPECT_DOUBLE_EQ(g.metric_means[0], 0.2);
@@ -173,22 +173,45 @@ TEST(CollectTest, SummaryComparesGroupsAtTheirCommonBudget) {
   const Summary s = SummariseFinalResults(
       {Rows("m3po", 0, {Row(100, 1), Row(200, 2), Row(300, 30)}), Rows("m3po", 1, {Row(100, 3), Row(200, 6)}),
        Rows("pearl", 0, {Row(100, 5)}), Rows("m2po", 0, {Row(100, 1)}), Rows("m2po", 1, {Row(150, 1)})},
-      {"return"});
+      {"return"}, 2);
   ASSERT_EQ(s.groups.size(), 2u);
   EXPECT_EQ(s.groups[0].algo, "m3po");
   EXPECT_EQ(s.groups[0].samples, 200);
   EXPECT_DOUBLE_EQ(s.groups[0].final_mean, 4.0);
-  EXPECT_DOUBLE_EQ(s.groups[0].last2_mean, 3.0);  // (1 + 2) / 2 and (3 + 6) / 2.
+  EXPECT_DOUBLE_EQ(s.groups[0].last_mean, 3.0);  // (1 + 2) / 2 and (3 + 6) / 2.
   EXPECT_EQ(s.groups[1].algo, "pearl");
   EXPECT_EQ(s.groups[1].k_schedule, "none");
   EXPECT_EQ(s.groups[1].n, 1);
   EXPECT_DOUBLE_EQ(s.groups[1].final_mean, 5.0);
-  EXPECT_DOUBLE_EQ(s.groups[1].last2_mean, 5.0);  // Its first evaluation alone.
+  EXPECT_DOUBLE_EQ(s.groups[1].last_mean, 5.0);  // Its first evaluation alone.
   EXPECT_TRUE(std::isnan(s.groups[1].final_std));
   EXPECT_TRUE(s.groups[1].metric_means.empty());
   ASSERT_EQ(s.notes.size(), 1u);
   EXPECT_NE(s.notes[0].find("point-mass m2po linear:1/5/0/10: its 2 runs share no samples value"), std::string::npos)
       << s.notes[0];
+}
+
+// The last N evaluations up to the compared row, each samples value once (its
+// last row: a resumed log may repeat one), fewer when a run has fewer.
+TEST(CollectTest, LastNAveragesEachRunsLastNEvaluationsByHand) {
+  const std::vector<RunRows> runs = {
+      Rows("m3po", 0, {Row(100, 1), Row(200, 2), Row(300, 99), Row(300, 3), Row(400, 4), Row(500, 50)}),
+      Rows("m3po", 1, {Row(100, 10), Row(200, 20), Row(300, 30), Row(400, 40)})};
+  // Compared at 400: seed 0's 2, 3 and 4 (the repeated 300's last row, 3, not 99); seed 1's 20, 30, 40.
+  const Summary three = SummariseFinalResults(runs, {"return"}, 3);
+  ASSERT_EQ(three.groups.size(), 1u);
+  EXPECT_EQ(three.groups[0].samples, 400);
+  EXPECT_DOUBLE_EQ(three.groups[0].last_mean, (3.0 + 30.0) / 2);
+  EXPECT_NEAR(three.groups[0].last_std, 27.0 / std::sqrt(2.0), 1e-12);
+  EXPECT_EQ(SummaryCells(three, common::FormatNumber)[0][7], "last3_mean");
+  // More than there are: every evaluation, 10 / 4 and 100 / 4.
+  const Summary ten = SummariseFinalResults(runs, {"return"}, 10);
+  EXPECT_DOUBLE_EQ(ten.groups[0].last_mean, (2.5 + 25.0) / 2);
+  EXPECT_EQ(SummaryCells(ten, common::FormatNumber)[0][8], "last10_std");
+  // One: the final row itself.
+  const Summary one = SummariseFinalResults(runs, {"return"}, 1);
+  EXPECT_DOUBLE_EQ(one.groups[0].last_mean, one.groups[0].final_mean);
+  EXPECT_THROW(SummariseFinalResults(runs, {"return"}, 0), std::invalid_argument);
 }
 
 TEST(CollectTest, WritesTheSummaryWithNanForUnmeasuredMetrics) {
@@ -207,7 +230,7 @@ TEST(CollectTest, WritesTheSummaryWithNanForUnmeasuredMetrics) {
   EXPECT_EQ(t.rows[0][t.Column("samples")], "200");
   EXPECT_DOUBLE_EQ(t.Number(0, t.Column("final_mean")), 10.5);
   EXPECT_NEAR(t.Number(0, t.Column("final_std")), std::sqrt(0.5), 1e-12);
-  EXPECT_DOUBLE_EQ(t.Number(0, t.Column("last2_mean")), 5.5);
+  EXPECT_DOUBLE_EQ(t.Number(0, t.Column("last2_mean")), 5.5);  // The default, 2.
   EXPECT_DOUBLE_EQ(t.Number(0, t.Column("k_mean")), 1.0);
   // pearl finished: 20 and 21 at 300; the fake trainer measures no eps_m.
   EXPECT_EQ(t.rows[1][t.Column("k_schedule")], "none");

@@ -128,6 +128,14 @@ TEST(SweepCliTest, LocalRunThenCollect) {
   EXPECT_TRUE(Has(r.out, "final results across seeds")) << r.out;
   EXPECT_TRUE(Has(r.out, "20.5   0.707107")) << r.out;
   EXPECT_TRUE(Has(r.out, "wrote " + dir / "c/summary.csv")) << r.out;
+  // --last 3 averages each run's three evaluations (returns 10 * epoch + seed: 10 and 11).
+  r = RunM3po("sweep collect " + dir / "s.ini" + " --out " + dir / "c3 --no-plots --last 3" + Fake());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const common::CsvTable t = common::ReadCsv(dir / "c3/summary.csv");
+  EXPECT_DOUBLE_EQ(t.Number(0, t.Column("last3_mean")), 10.5);
+  r = RunM3po("sweep collect " + dir / "s.ini" + " --out " + dir / "c0 --no-plots --last 0" + Fake());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(Has(r.err, "--last: 0, expected at least 1")) << r.err;
 }
 
 TEST(SweepCliTest, RunTaskRunsOneRunByIndexOrName) {

@@ -40,7 +40,8 @@ const char* kGood =
     "partition = short\n"
     "max_parallel = 8\n"
     "[collect]\n"
-    "metrics = return k\n";
+    "metrics = return k\n"
+    "last = 10\n";
 
 TEST(SweepFileTest, ParsesEveryField) {
   const SweepFile f = ParseSweepFile(kGood, "/work/sweeps/q2.ini");
@@ -61,6 +62,7 @@ TEST(SweepFileTest, ParsesEveryField) {
   EXPECT_EQ(f.slurm.account, "");
   EXPECT_EQ(f.slurm.max_parallel, 8);
   EXPECT_EQ(f.metrics, (std::vector<std::string>{"return", "k"}));
+  EXPECT_EQ(f.last, 10);
   EXPECT_TRUE(f.trainer.empty());
 }
 
@@ -73,6 +75,7 @@ TEST(SweepFileTest, DefaultsWhenSectionsAreLeftOut) {
   EXPECT_EQ(f.slurm.mem, "4G");
   EXPECT_EQ(f.slurm.max_parallel, 0);
   EXPECT_EQ(f.metrics, (std::vector<std::string>{"return"}));
+  EXPECT_EQ(f.last, 2);
   EXPECT_TRUE(f.train_flags.empty());
 }
 
@@ -101,6 +104,7 @@ TEST(SweepFileTest, ErrorsNameTheFileAndLine) {
   EXPECT_TRUE(has(ErrorOf(head + grid + "[slurm]\ncpus_per_task = 0\n"), "/x/s.ini:10: [slurm] cpus-per-task: must be in [1, 1024]"));
   EXPECT_TRUE(has(ErrorOf(head + grid + "[slurm]\nmem = 4 G\n"), "/x/s.ini:10: [slurm] mem: expected one word"));
   EXPECT_TRUE(has(ErrorOf(head + grid + "[collect]\nmetrics = speed\n"), "/x/s.ini:10: [collect] metrics: metric must be one of"));
+  EXPECT_TRUE(has(ErrorOf(head + grid + "[collect]\nlast = 0\n"), "/x/s.ini:10: [collect] last: must be in [1, 1000000], got 0"));
   EXPECT_TRUE(has(ErrorOf(head + grid + "just words\n"), "/x/s.ini:9: expected `key = value`"));
   EXPECT_TRUE(has(ErrorOf("name = a\n[grid]\n"), "/x/s.ini: missing `out = FOLDER`"));
   EXPECT_TRUE(has(ErrorOf("out = o\n"), "/x/s.ini: missing `name = ...`"));
