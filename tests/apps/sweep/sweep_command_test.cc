@@ -7,6 +7,9 @@
 
 #include <chrono>
 #include <filesystem>
+#include <map>
+#include <sstream>
+#include <set>
 #include <thread>
 
 #include "apps/sweep/run_status.h"
@@ -245,27 +248,42 @@ TEST(SweepCliTest, ARunningFolderIsLeftToItsTrainer) {
 // build), so that running a committed sweep again gives the committed runs.
 // A results folder without a sweep holds a reproduce.sh and run folders whose
 // logs `m3po plot curves` reads.
+// results/ mirrors the sweeps' output roots: results/NAME holds the runs of every sweep whose root
+// is a folder NAME (a sweep's own name unless it shares another's root, as Q2 shares Q1's) and of
+// sweeps/NAME.ini itself; failing both, of the sweep NAME without its "-<commit>" suffix (an older
+// build's runs of that sweep).
 TEST(SweepCliTest, EveryCommittedSweepPlansAndMatchesItsCommittedResults) {
   namespace fs = std::filesystem;
   const fs::path source(M3PO_SOURCE_DIR);
   TempDir dir;
-  int sweeps = 0;
+  std::map<std::string, std::set<fs::path>> sweeps_of_root;
   for (const auto& e : fs::directory_iterator(source / "sweeps")) {
     if (e.path().extension() != ".ini") continue;
-    ++sweeps;
     const auto r = RunM3po("sweep plan " + e.path().string() + " --root " + dir / "empty");
     EXPECT_EQ(r.exit_code, 0) << e.path() << ": " << r.err;
+    sweeps_of_root[e.path().stem().string()].insert(e.path());
+    // Its `out = FOLDER` line (sweep files put it before any section, docs/sweeps.md).
+    std::istringstream lines(m3po::testing::ReadFile(e.path().string()));
+    for (std::string line; std::getline(lines, line);) {
+      if (line.rfind("out", 0) != 0 || line.find('=') == std::string::npos) continue;
+      std::istringstream value(line.substr(line.find('=') + 1));
+      std::string out;
+      value >> out;
+      sweeps_of_root[fs::path(out).filename().string()].insert(e.path());
+      break;
+    }
   }
-  EXPECT_GT(sweeps, 20);
+  EXPECT_GT(sweeps_of_root.size(), 20u);
   int results = 0;
   for (const auto& e : fs::directory_iterator(source / "results")) {
     if (!e.is_directory()) continue;
-    std::string name = e.path().filename().string();
-    fs::path sweep = source / "sweeps" / (name + ".ini");
-    if (!fs::exists(sweep) && name.size() > 8 && name[name.size() - 8] == '-') {
-      sweep = source / "sweeps" / (name.substr(0, name.size() - 8) + ".ini");
+    const std::string name = e.path().filename().string();
+    std::set<fs::path> sweeps = sweeps_of_root[name];
+    if (sweeps.empty() && name.size() > 8 && name[name.size() - 8] == '-' &&
+        name.find_first_not_of("0123456789abcdef", name.size() - 7) == std::string::npos) {
+      for (const fs::path& p : sweeps_of_root[name.substr(0, name.size() - 8)]) sweeps.insert(p);
     }
-    if (!fs::exists(sweep)) {
+    if (sweeps.empty()) {
       // Runs made outside the sweeps (a reference learner, examples/) say how: a reproduce.sh
       // beside run folders that each hold their log and settings.
       ASSERT_TRUE(fs::exists(e.path() / "reproduce.sh"))
@@ -283,9 +301,11 @@ TEST(SweepCliTest, EveryCommittedSweepPlansAndMatchesItsCommittedResults) {
       continue;
     }
     ++results;
-    const auto r = RunM3po("sweep plan " + sweep.string() + " --root " + e.path().string());
-    EXPECT_EQ(r.exit_code, 0) << sweep << ": " << r.err;
-    EXPECT_TRUE(Has(r.out, ", conflicts 0,")) << sweep << " against results/" << name << ":\n" << r.out;
+    for (const fs::path& sweep : sweeps) {
+      const auto r = RunM3po("sweep plan " + sweep.string() + " --root " + e.path().string());
+      EXPECT_EQ(r.exit_code, 0) << sweep << ": " << r.err;
+      EXPECT_TRUE(Has(r.out, ", conflicts 0,")) << sweep << " against results/" << name << ":\n" << r.out;
+    }
   }
   EXPECT_GT(results, 20);
 }
