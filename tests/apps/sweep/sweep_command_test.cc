@@ -8,7 +8,6 @@
 #include <chrono>
 #include <filesystem>
 #include <map>
-#include <sstream>
 #include <set>
 #include <thread>
 
@@ -243,15 +242,13 @@ TEST(SweepCliTest, ARunningFolderIsLeftToItsTrainer) {
 }
 
 // Every committed sweep file plans (its settings validate), and resolves to
-// the settings of the runs committed from it under results/ (results/NAME from
-// sweeps/NAME.ini, or results/NAME-COMMIT from sweeps/NAME.ini run by that
-// build), so that running a committed sweep again gives the committed runs.
+// the settings of the runs committed from it under results/, so that running a
+// committed sweep again gives the committed runs. results/ mirrors the sweeps'
+// output roots: results/NAME holds the runs of sweeps/NAME.ini and of every
+// sweep whose root is a folder NAME (Q2 shares Q1's); failing both, of
+// sweeps/NAME.ini without NAME's "-COMMIT" suffix (that build's runs of it).
 // A results folder without a sweep holds a reproduce.sh and run folders whose
 // logs `m3po plot curves` reads.
-// results/ mirrors the sweeps' output roots: results/NAME holds the runs of every sweep whose root
-// is a folder NAME (a sweep's own name unless it shares another's root, as Q2 shares Q1's) and of
-// sweeps/NAME.ini itself; failing both, of the sweep NAME without its "-<commit>" suffix (an older
-// build's runs of that sweep).
 TEST(SweepCliTest, EveryCommittedSweepPlansAndMatchesItsCommittedResults) {
   namespace fs = std::filesystem;
   const fs::path source(M3PO_SOURCE_DIR);
@@ -262,16 +259,7 @@ TEST(SweepCliTest, EveryCommittedSweepPlansAndMatchesItsCommittedResults) {
     const auto r = RunM3po("sweep plan " + e.path().string() + " --root " + dir / "empty");
     EXPECT_EQ(r.exit_code, 0) << e.path() << ": " << r.err;
     sweeps_of_root[e.path().stem().string()].insert(e.path());
-    // Its `out = FOLDER` line (sweep files put it before any section, docs/sweeps.md).
-    std::istringstream lines(m3po::testing::ReadFile(e.path().string()));
-    for (std::string line; std::getline(lines, line);) {
-      if (line.rfind("out", 0) != 0 || line.find('=') == std::string::npos) continue;
-      std::istringstream value(line.substr(line.find('=') + 1));
-      std::string out;
-      value >> out;
-      sweeps_of_root[fs::path(out).filename().string()].insert(e.path());
-      break;
-    }
+    sweeps_of_root[fs::path(LoadSweepFile(e.path().string()).out).filename().string()].insert(e.path());
   }
   EXPECT_GT(sweeps_of_root.size(), 20u);
   int results = 0;
