@@ -132,8 +132,9 @@ void SweepFile::Validate() const {
   if (algos.empty()) throw std::invalid_argument(where + "[grid] algos is required");
   if (k_schedules.empty()) throw std::invalid_argument(where + "[grid] k_schedules is required");
   if (seeds.empty()) throw std::invalid_argument(where + "[grid] seeds is required");
-  if (epochs < 1 || epochs > 1000000) {
-    throw std::invalid_argument(where + "[grid] epochs must be in [1, 1000000], got " + std::to_string(epochs));
+  const std::string max_epochs = std::to_string(kMaxEpochs);
+  if (epochs < 1 || epochs > kMaxEpochs) {
+    throw std::invalid_argument(where + "[grid] epochs must be in [1, " + max_epochs + "], got " + std::to_string(epochs));
   }
   for (const std::string& a : algos) {
     agent::FindAlgorithm(a, where + "[grid] algos: ");
@@ -154,7 +155,7 @@ void SweepFile::Validate() const {
     throw std::invalid_argument(where + "[slurm] max_parallel must be in [0, 100000]");
   }
   if (metrics.empty()) throw std::invalid_argument(where + "[collect] metrics needs at least one metric");
-  if (last < 1 || last > 1000000) throw std::invalid_argument(where + "[collect] last must be in [1, 1000000]");
+  if (last < 1 || last > kMaxEpochs) throw std::invalid_argument(where + "[collect] last must be in [1, " + max_epochs + "]");
 }
 
 SweepFile ParseSweepFile(const std::string& text, const std::string& path) {
@@ -206,7 +207,7 @@ SweepFile ParseSweepFile(const std::string& text, const std::string& path) {
       } else if (key == "seeds") {
         f.seeds = ParseSeeds(value, at);
       } else if (key == "epochs") {
-        f.epochs = ParseInt(value, at, 1, 1000000);
+        f.epochs = ParseInt(value, at, 1, kMaxEpochs);
         have_epochs = true;
       } else {
         throw std::invalid_argument(where + "unknown key '" + key + "' in [grid] (envs, algos, k_schedules, seeds, epochs)");
@@ -256,7 +257,7 @@ SweepFile ParseSweepFile(const std::string& text, const std::string& path) {
           }
         }
       } else if (key == "last") {
-        f.last = ParseInt(value, at, 1, 1000000);
+        f.last = ParseInt(value, at, 1, kMaxEpochs);
       } else {
         throw std::invalid_argument(where + "unknown key '" + key + "' in [collect] (metrics, last)");
       }

@@ -24,6 +24,10 @@ struct SlurmResources {
 // days of CPU; the plan, the status scan and the runner stay linear below it.
 inline constexpr long kMaxRuns = 100000;
 
+// The most epochs a run may have, and so the most evaluations [collect] last
+// may average.
+inline constexpr int kMaxEpochs = 1000000;
+
 struct SweepFile {
   std::string path;          // As given to LoadSweepFile, for messages.
   std::string dir;           // Folder of the file: relative paths in it resolve against it.
@@ -37,7 +41,7 @@ struct SweepFile {
   std::vector<std::string> algos;        // agent/algorithm.h: m3po | m2po | pearl-rnn | pearl-vanilla | sac | mbpo | l2a.
   std::vector<std::string> k_schedules;  // `m3po train --k-schedule` specs.
   std::vector<long> seeds;               // Distinct, >= 0; the grid has at most kMaxRuns runs.
-  int epochs = 0;                        // Budget N of every run, in [1, 1000000].
+  int epochs = 0;                        // Budget N of every run, in [1, kMaxEpochs].
 
   // [train]: `--key value` added to every fresh `m3po train`, in file order.
   // A `config` value is a path resolved against dir.
@@ -50,7 +54,7 @@ struct SweepFile {
   // (plots::ParseMetric names). Default: return.
   std::vector<std::string> metrics = {"return"};
   // [collect] last: the summary's lastN columns average each run's last N
-  // evaluations, in [1, 1000000] (the epochs' bound). Default 2.
+  // evaluations, in [1, kMaxEpochs]. Default 2.
   int last = 2;
 
   // Throws std::invalid_argument naming the file and the field.
