@@ -45,7 +45,7 @@ def describe(path, lowest_from):
     ks = [int(number(r["k"])) for r in measured]
     counts = sorted(collections.Counter(ks).items())
     print(f"  k: mean {statistics.mean(ks):.2f}, " + ", ".join(f"{k}: {n}" for k, n in counts))
-    bounds = [number(r["bound"]) for r in measured if not math.isnan(number(r["bound"]))]
+    bounds = [b for b in (number(r["bound"]) for r in measured) if not math.isnan(b)]
     vacuous = sum(number(r["vacuous"]) == 1 for r in measured)
     if bounds:
         print(f"  C: {min(bounds):.4g}-{max(bounds):.4g} over {len(bounds)} epochs, vacuous in {vacuous}")
