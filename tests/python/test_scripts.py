@@ -1,5 +1,5 @@
-"""scripts/schedule-stats.py and scripts/trace-stats.py, which print the numbers docs/results.md and
-docs/estimators.md quote from committed progress.csv files, against values worked out by hand on
+"""scripts/schedule-stats.py, scripts/trace-stats.py and scripts/welch.py, which print the numbers docs/results.md and
+docs/estimators.md quote from committed progress.csv and summary.csv files, against values worked out by hand on
 small logs written here."""
 
 import csv
@@ -79,3 +79,43 @@ def test_trace_stats_prints_each_estimates_table_row(repo, tmp_path):
     assert rows[2] == "| eps_pi | 4 | 0.858 | 0.500–1.000 | 0.01 | 0.18 | 17.9 | 1/4 |"
     # Its mean TV 0.2, 0.6, 0.7, 0.5: mean 0.5, median SE 0.02, moves 0.4, 0.1, 0.2 -> 0.233, ratio 11.7.
     assert rows[3] == "| eps_pi_tv_mean | 4 | 0.500 | 0.200–0.700 | 0.02 | 0.23 | 11.7 | 4/4 |"
+
+
+SUMMARY = ("env", "algo", "k_schedule", "samples", "n", "final_mean", "final_std", "last10_mean", "last10_std")
+
+
+def test_welch_compares_each_group_with_the_baseline_of_its_env(repo, tmp_path):
+    summary = write_log(tmp_path / "summary.csv", SUMMARY, [
+        ("cheetah", "m3po", "fixed:1", 50000, 2, 9.0, 9.0, 0.0, 1.0),
+        ("cheetah", "m3po", "fixed:5", 50000, 2, 9.0, 9.0, 2.0, 1.0),
+        ("cheetah", "m3po", "bound:kmax=25", 50000, 2, 9.0, 9.0, 1.0, 0.0),
+        ("cheetah", "pearl", "none", 50000, 1, 9.0, "nan", 5.0, "nan"),
+        ("ant", "m3po", "fixed:1", 50000, 3, 9.0, 9.0, 0.0, 0.0),
+        ("ant", "m3po", "fixed:5", 50000, 4, 9.0, 9.0, 1.5, 2.0),
+    ])
+    out = run(repo, "welch.py", summary, "--algo", "m3po", "--k-schedule", "fixed:1").stdout.splitlines()
+    # fixed:5: variances 1/2 + 1/2, SE 1, t 2, df 1 / (1/4 + 1/4) = 2, where Student's t has
+    # P(|T| > t) = 1 - t / sqrt(2 + t^2) = 1 - 2 / sqrt(6) = 0.1835.
+    # bound: SE sqrt(1/2), t sqrt(2), df (1/2)^2 / (1/4) = 1, the Cauchy law: 1 - 2 atan(sqrt 2) / pi = 0.3918.
+    # ant fixed:5: variances 0 and 4/4, SE 1, t 1.5, df 1 / (1/3) = 3, where
+    # P(|T| > t) = 1 - (2/pi) (t/sqrt 3 / (1 + t^2/3) + atan(t/sqrt 3)) = 0.2306.
+    assert out == [
+        "cheetah: last10 against m3po fixed:1 (0.0 +- 1.0, n 2)",
+        "  m3po fixed:5: 2.0 +- 1.0, n 2; difference +2.0, standard error 1.0, t 2.00, df 2.00, p 0.184",
+        "  m3po bound:kmax=25: 1.0 +- 0.0, n 2; difference +1.0, standard error 0.7, t 1.41, df 1.00, p 0.392",
+        "  pearl none: 5.0 +- nan, n 1: no test (a group of one run has no spread)",
+        "ant: last10 against m3po fixed:1 (0.0 +- 0.0, n 3)",
+        "  m3po fixed:5: 1.5 +- 2.0, n 4; difference +1.5, standard error 1.0, t 1.50, df 3.00, p 0.231",
+    ]
+    final = run(repo, "welch.py", summary, "--algo", "m3po", "--k-schedule", "fixed:1", "--column", "final").stdout
+    # Every final value is 9 with sd 9: difference 0, SE sqrt(81/2 + 81/2) = 9, t 0, p 1.
+    assert "  m3po fixed:5: 9.0 +- 9.0, n 2; difference +0.0, standard error 9.0, t 0.00, df 2.00, p 1.000" in final
+
+
+def test_welch_names_a_missing_baseline_and_missing_columns(repo, tmp_path):
+    summary = write_log(tmp_path / "summary.csv", SUMMARY, [("cheetah", "m3po", "fixed:5", 50000, 2, 1, 1, 1, 1)])
+    err = run(repo, "welch.py", summary, "--algo", "m3po", "--k-schedule", "fixed:1", ok=False).stderr
+    assert f"{summary}: no group algo m3po, k_schedule fixed:1 for env cheetah" in err
+    bare = write_log(tmp_path / "bare.csv", ("env", "algo"), [("cheetah", "m3po")])
+    err = run(repo, "welch.py", bare, "--algo", "m3po", "--k-schedule", "fixed:1", ok=False).stderr
+    assert f"{bare}: no column k_schedule, n, lastN_mean, lastN_std" in err
