@@ -11,7 +11,7 @@ set grid
 set key below noenhanced
 set style fill transparent solid 0.25 noborder
 plot datafile index 0 skip 1 using 3:($5-$6):($5+$6) with filledcurves lc 1 notitle, \
-  datafile index 0 skip 1 using 3:5 with linespoints pt 7 ps 0.6 lw 2 lc 1 title 'bound-kmax-25 / halfcheetah-fwd-bwd (2 seeds)', \
+  datafile index 0 skip 1 using 3:5 with linespoints pt 7 ps 0.6 lw 2 lc 1 title 'bound-kmax-25 / halfcheetah-fwd-bwd (3 seeds)', \
   datafile index 1 skip 1 using 3:($5-$6):($5+$6) with filledcurves lc 2 notitle, \
   datafile index 1 skip 1 using 3:5 with linespoints pt 7 ps 0.6 lw 2 lc 2 title 'fixed-1 / halfcheetah-fwd-bwd (3 seeds)'
 unset output
