@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-# scripts/welch.py SUMMARY.csv --algo ALGO --k-schedule K [--column lastN|final]: each group of a
+# scripts/welch.py SUMMARY.csv --algo ALGO --k-schedule K [--column last|final]: each group of a
 # `m3po sweep collect` summary.csv against one baseline group of the same env, by Welch's t-test
 # on the seeds' values (the summary's mean, sample standard deviation and run count n): the
 # difference of the means, its standard error sqrt(s_a^2/n_a + s_b^2/n_b), t, the
@@ -82,15 +82,11 @@ def main():
     parser.add_argument("summary", metavar="SUMMARY.csv", help="written by `m3po sweep collect`")
     parser.add_argument("--algo", required=True, help="the baseline group's algo, e.g. m3po")
     parser.add_argument("--k-schedule", required=True, help="the baseline group's k_schedule, e.g. fixed:1 (none for pearl)")
-    parser.add_argument("--column", default="last",
+    parser.add_argument("--column", default="last", choices=("last", "final"),
                         help="which per-run value: last (the summary's lastN, the default) or final")
     args = parser.parse_args()
     column, groups = load(args.summary, args.column)
-    envs = []
-    for g in groups:
-        if g["env"] not in envs:
-            envs.append(g["env"])
-    for env in envs:
+    for env in dict.fromkeys(g["env"] for g in groups):  # In the summary's order.
         mine = [g for g in groups if g["env"] == env]
         base = next((g for g in mine if g["algo"] == args.algo and g["k_schedule"] == args.k_schedule), None)
         if base is None:
