@@ -15,5 +15,5 @@ plot datafile index 0 skip 1 using 3:($5-$6):($5+$6) with filledcurves lc 1 noti
   datafile index 1 skip 1 using 3:($5-$6):($5+$6) with filledcurves lc 2 notitle, \
   datafile index 1 skip 1 using 3:5 with linespoints pt 7 ps 0.6 lw 2 lc 2 title 'fixed-1 / halfcheetah-fwd-bwd (3 seeds)', \
   datafile index 2 skip 1 using 3:($5-$6):($5+$6) with filledcurves lc 3 notitle, \
-  datafile index 2 skip 1 using 3:5 with linespoints pt 7 ps 0.6 lw 2 lc 3 title 'fixed-5 / halfcheetah-fwd-bwd (1 seed)'
+  datafile index 2 skip 1 using 3:5 with linespoints pt 7 ps 0.6 lw 2 lc 3 title 'fixed-5 / halfcheetah-fwd-bwd (2 seeds)'
 unset output
